@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.20)
+project(talus VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TALUS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TALUS_BENCH "Build the Google Benchmark micro benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(GTest REQUIRED)
+
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE TALUS_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT TALUS_GIT_REV)
+  set(TALUS_GIT_REV "unknown")
+endif()
+
+# Flags for our own code only.
+set(TALUS_WARNINGS -Wall -Wextra -Werror)
+add_library(talus_flags INTERFACE)
+target_compile_options(talus_flags INTERFACE ${TALUS_WARNINGS})
+target_compile_features(talus_flags INTERFACE cxx_std_20)
+target_include_directories(talus_flags INTERFACE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(talus_flags INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_definitions(talus_flags INTERFACE TALUS_VERSION="${PROJECT_VERSION}"
+                                                 TALUS_GIT_REV="${TALUS_GIT_REV}")
+if(TALUS_SANITIZE)
+  target_compile_options(talus_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                               -fno-sanitize-recover=undefined)
+  target_link_options(talus_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# One library per module: a wrong include direction fails to link.
+function(talus_module name)
+  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/talus/${name}/*.cpp)
+  if(srcs)
+    add_library(talus_${name} STATIC ${srcs})
+    target_link_libraries(talus_${name} PUBLIC talus_flags ${M_DEPS})
+  else()
+    add_library(talus_${name} INTERFACE)
+    target_link_libraries(talus_${name} INTERFACE talus_flags ${M_DEPS})
+  endif()
+endfunction()
+
+talus_module(core)
+talus_module(config DEPS talus_core)
+talus_module(kernel DEPS talus_core)
+talus_module(neighbors DEPS talus_core)
+talus_module(operators DEPS talus_kernel talus_neighbors talus_config)
+talus_module(pressure DEPS talus_operators)
+talus_module(models DEPS talus_operators)
+talus_module(geometry DEPS talus_config)
+talus_module(solver DEPS talus_pressure talus_models talus_geometry)
+talus_module(analysis DEPS talus_config)
+talus_module(io DEPS talus_config yaml-cpp fmt::fmt)
+talus_module(app DEPS talus_solver talus_io talus_analysis CLI11::CLI11 fmt::fmt spdlog::spdlog)
+
+add_executable(talus src/talus/app/main/main.cpp)
+target_link_libraries(talus PRIVATE talus_app)
+
+enable_testing()
+add_subdirectory(tests)
+if(TALUS_BENCH AND NOT TALUS_SANITIZE)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

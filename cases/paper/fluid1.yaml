@@ -1,0 +1,34 @@
+# Kim, Yu & Ahn (2018), table 1, case Fluid1: the same dam break with a viscous fluid, nu = 1e-2.
+# Column 0.15 m wide x 0.30 m high (30 x 60 particles) against the left wall of a tank
+# 1.0 m wide and 0.6 m high; one wall layer and two dummy layers (3 138 particles in all).
+name: fluid1
+dimension: 2
+particle_spacing: 0.005            # m (l0)
+gravity: [0.0, -9.81]              # m/s^2
+domain:                            # m; moving particles leaving it are removed (and counted)
+  min: [-0.05, -0.05]
+  max: [1.05, 1.20]
+time:
+  end: 2.0                         # s
+  output_interval: 0.02            # s between VTU frames and series.csv rows
+materials:
+  - name: water
+    kind: fluid
+    density: 1000.0                # kg/m^3
+    kinematic_viscosity: 1.0e-2    # m^2/s (10 000 x water)
+  - name: tank
+    kind: wall
+geometry:
+  tanks:
+    - material: tank
+      min: [0.0, 0.0]              # m, inner corner
+      max: [1.0, 0.6]              # m, inner top corner (open top)
+      wall_layers: 1
+      dummy_layers: 2
+  blocks:
+    - material: water
+      min: [0.0, 0.0]              # m
+      max: [0.15, 0.30]            # m
+numerics:
+  # No stabilising viscosity: the physical viscosity (1e-2 m^2/s) already damps the core noise.
+  stabilising_viscosity: 0.0       # m^2/s

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# make validate: the long physics runs (dam breaks to rest) and their tables -> docs/validation.md
+set -euo pipefail
+talus=${1:-build/talus}
+out=${2:-results/validate}
+py=/usr/bin/python3
+mkdir -p "$out"
+"$talus" run cases/paper/fluid2.yaml --out "$out/fluid2" --force --end-time 30 --output-interval 0.02
+"$talus" run cases/paper/fluid1.yaml --out "$out/fluid1" --force --end-time 15 --output-interval 0.02
+"$talus" run cases/hydrostatic/case.yaml --out "$out/hydrostatic" --force --end-time 3
+doc=docs/validation.md
+{
+  echo "# Validation"
+  echo
+  echo "Written by \`make validate\` on $(date -u +%Y-%m-%d) ($(nproc) cores, $(uname -m))."
+  echo "Method choices behind these numbers: [method-choices.md](method-choices.md)."
+  echo
+  echo "## Fluid2 dam break against Martin & Moyce (1952)"
+  echo
+  $py scripts/validate.py martin-moyce "$out/fluid2"
+  echo "## Fluid1 dam break"
+  echo
+  $py scripts/validate.py martin-moyce "$out/fluid1"
+  echo "## End states (free surface parallel to the floor once at rest)"
+  echo
+  $py scripts/validate.py surface "$out/fluid2"
+  $py scripts/validate.py surface "$out/fluid1"
+  echo "## Hydrostatic tank"
+  echo
+  $py scripts/validate.py surface "$out/hydrostatic"
+} > "$doc"
+cat "$doc"

@@ -1,0 +1,27 @@
+#pragma once
+// Subcommands of the `talus` program. Each returns the process exit code; only main() exits.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace talus::app {
+
+enum ExitCode : int { Ok = 0, Usage = 1, BadCase = 2, IoFailure = 3, Numerical = 4 };
+
+struct RunOptions {
+  std::string case_file;
+  std::string out_dir;
+  std::vector<std::string> overrides;  // key.path=value
+  std::optional<double> end_time;
+  std::optional<double> output_interval;
+  std::optional<long> max_steps;
+  bool force = false;
+  bool quiet = false;
+  int threads = 0;  // 0: OMP_NUM_THREADS or all cores
+  std::string command_line;
+};
+
+int run(const RunOptions& opt);
+int check(const std::string& case_file, const std::vector<std::string>& overrides);
+
+}  // namespace talus::app

@@ -1,0 +1,211 @@
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "talus/analysis/measures.hpp"
+#include "talus/app/commands.hpp"
+#include "talus/core/error.hpp"
+#include "talus/core/parallel.hpp"
+#include "talus/io/atomic_file.hpp"
+#include "talus/io/case_reader.hpp"
+#include "talus/io/csv_series.hpp"
+#include "talus/io/json.hpp"
+#include "talus/io/pvd_writer.hpp"
+#include "talus/io/vtu_writer.hpp"
+#include "talus/solver/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace talus::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60)
+                   : fmt::format("{:02}:{:02}", t / 60, t % 60);
+}
+
+// Lowest x of the moving blocks: the back wall the dam-break measures refer to.
+double back_wall_x(const config::Case& c) {
+  double x = 1e300;
+  for (const auto& b : c.blocks) x = std::min(x, b.min[0]);
+  return x;
+}
+
+template <int D>
+int run_dim(const config::Case& c, const RunOptions& opt) {
+  Simulation<D> sim(c);
+  const auto& der = sim.derived();
+  const std::string dir = opt.out_dir;
+  const bool tty = !opt.quiet && isatty(STDERR_FILENO);
+
+  if (!opt.quiet) {
+    fmt::print("talus {}: case '{}' ({}D), {} particles: {} fluid, {} solid, {} wall, {} dummy\n",
+               TALUS_VERSION, c.name, D, sim.particles().size(), der.count_by_kind[0],
+               der.count_by_kind[1], der.count_by_kind[2], der.count_by_kind[3]);
+    fmt::print(
+        "  l0 = {} m, re = {} m, n0 = {:.6f}, lambda = {:.6e} m^2, N0 = {}, first dt = {:.3e} s,"
+        " threads = {}\n  output: {}\n",
+        c.l0, der.re, der.ref.n0, der.ref.lambda, der.ref.count, der.first_dt, par::max_threads(),
+        dir);
+  }
+
+  io::write_file_atomic(dir + "/case.resolved.yaml", io::resolved_yaml(c));
+  {
+    std::error_code ec;
+    fs::copy_file(c.source_file, dir + "/case.yaml", fs::copy_options::overwrite_existing, ec);
+  }
+  io::PvdWriter pvd(dir);
+  io::CsvSeries series(dir + "/series.csv",
+                       {"time_s", "dt_s", "steps", "ppe_iterations", "ppe_residual",
+                        "max_speed_m_s", "kinetic_energy_J", "front_x_m", "height_left_m"});
+  const double x_wall = back_wall_x(c);
+  int frame = 0;
+  long ppe_iters_since = 0, steps_since = 0;
+  auto write_output = [&]() {
+    const auto name = fmt::format("particles_{:06}.vtu", frame++);
+    io::write_vtu<D>(dir + "/" + name, sim.particles(), sim.time());
+    pvd.add(sim.time(), name);
+    const auto& ps = sim.particles();
+    const auto& last = sim.last();
+    series.row({sim.time(), last.dt, static_cast<double>(sim.steps()),
+                steps_since > 0 ? static_cast<double>(ppe_iters_since) / steps_since : 0.0,
+                last.ppe_residual, last.max_speed,
+                analysis::kinetic_energy(ps, sim.density(), c.l0), analysis::front_x(ps, c.l0),
+                analysis::height_at(ps, x_wall, c.l0)});
+    ppe_iters_since = steps_since = 0;
+  };
+
+  const auto wall0 = Clock::now();
+  const double end = c.end_time;
+  const double interval = c.output.interval;
+  write_output();
+  long next_frame = 1;
+  auto last_print = Clock::now();
+  long total_iters = 0;
+  int exit_code = Ok;
+  std::string failure;
+  try {
+    while (sim.time() < end - 1e-12 * end) {
+      if (c.max_steps && sim.steps() >= *c.max_steps) break;
+      // Steps are not shortened to land on output times (that perturbs the pressure, whose
+      // source terms scale with 1/dt^2): a frame is written at the first step past its time.
+      const auto rep = sim.advance(end);
+      total_iters += rep.ppe_iterations;
+      ppe_iters_since += rep.ppe_iterations;
+      ++steps_since;
+      if (sim.time() >= next_frame * interval - 1e-9 * interval ||
+          sim.time() >= end - 1e-12 * end) {
+        write_output();
+        while (next_frame * interval <= sim.time() + 1e-9 * interval) ++next_frame;
+      }
+      if (tty && Clock::now() - last_print > std::chrono::milliseconds(250)) {
+        last_print = Clock::now();
+        const double wall = std::chrono::duration<double>(last_print - wall0).count();
+        const double frac = sim.time() / end;
+        fmt::print(stderr,
+                   "\r  t = {:.4f} s ({:5.1f} %)  step {}  dt {:.2e} s  CFL {:.2f}  PPE {} it  "
+                   "wall {}  left {}   ",
+                   sim.time(), 100 * frac, sim.steps(), rep.dt, rep.courant, rep.ppe_iterations,
+                   hms(wall), hms(frac > 0 ? wall * (1 - frac) / frac : NAN));
+      }
+    }
+  } catch (const NumericalError& e) {
+    failure = e.what();
+    exit_code = Numerical;
+    const auto name = fmt::format("particles_{:06}.vtu", frame++);
+    io::write_vtu<D>(dir + "/" + name, sim.particles(), sim.time());
+    pvd.add(sim.time(), name);
+  }
+  if (tty) fmt::print(stderr, "\n");
+  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+
+  const auto& pt = sim.phase_times();
+  io::Json run = io::Json::object();
+  run.set("version", TALUS_VERSION).set("git_revision", TALUS_GIT_REV);
+  run.set("command_line", opt.command_line).set("threads", par::max_threads());
+  run.set("case", c.name).set("dimension", D);
+  run["derived"]
+      .set("re_m", der.re)
+      .set("n0", der.ref.n0)
+      .set("lambda_m2", der.ref.lambda)
+      .set("N0", der.ref.count)
+      .set("first_dt_s", der.first_dt)
+      .set("viscous_dt_limit_s", der.dt_viscous)
+      .set("artificial_sound_speed_m_s", der.sound_speed);
+  run["particles"]
+      .set("fluid", der.count_by_kind[0])
+      .set("solid", der.count_by_kind[1])
+      .set("wall", der.count_by_kind[2])
+      .set("dummy", der.count_by_kind[3])
+      .set("lost", sim.lost_total());
+  run.set("steps", sim.steps()).set("end_time_s", sim.time()).set("wall_time_s", wall);
+  run.set("ppe_iterations_per_step",
+          sim.steps() > 0 ? static_cast<double>(total_iters) / sim.steps() : 0.0);
+  run.set("ms_per_step", sim.steps() > 0 ? 1e3 * wall / sim.steps() : 0.0);
+  run["phase_times_s"]
+      .set("neighbors", pt.neighbors)
+      .set("explicit_forces", pt.explicit_forces)
+      .set("collision", pt.collision)
+      .set("density_surface", pt.density_surface)
+      .set("ppe_assemble_solve", pt.ppe_assemble_solve)
+      .set("corrector", pt.corrector)
+      .set("diagnostics", pt.diagnostics);
+  run.set("pressure", "gauge (0 at the free surface), Pa");
+  run.set("status", exit_code == Ok ? "completed" : "failed");
+  if (!failure.empty()) run.set("failure", failure);
+  io::write_file_atomic(dir + "/run.json", run.dump() + "\n");
+
+  if (!failure.empty()) {
+    fmt::print(stderr, "talus: error: {}\n  last state written to {}/particles_{:06}.vtu\n",
+               failure, dir, frame - 1);
+    return exit_code;
+  }
+  if (!opt.quiet) {
+    fmt::print(
+        "done: {} steps to t = {:.4f} s in {:.2f} s wall ({:.3f} ms/step, {:.1f} PPE it/step), "
+        "{} particles lost\n",
+        sim.steps(), sim.time(), wall, sim.steps() ? 1e3 * wall / sim.steps() : 0.0,
+        sim.steps() ? static_cast<double>(total_iters) / sim.steps() : 0.0, sim.lost_total());
+    fmt::print(
+        "wrote {}/: particles.pvd + {} particles_NNNNNN.vtu (ParaView time series), "
+        "series.csv (time series), case.yaml, case.resolved.yaml, run.json (manifest)\n",
+        dir, frame);
+  }
+  return Ok;
+}
+
+}  // namespace
+
+int run(const RunOptions& opt) {
+  config::Case c = io::read_case(opt.case_file, opt.overrides);
+  if (opt.end_time) c.end_time = *opt.end_time;
+  if (opt.output_interval) c.output.interval = *opt.output_interval;
+  if (opt.max_steps) c.max_steps = *opt.max_steps;
+  if (opt.threads > 0) par::set_threads(opt.threads);
+
+  std::error_code ec;
+  if (fs::exists(opt.out_dir, ec) && !fs::is_empty(opt.out_dir, ec) && !opt.force)
+    throw IoError(
+        fmt::format("output folder '{}' is not empty; pass --force to overwrite it", opt.out_dir));
+  fs::create_directories(opt.out_dir, ec);
+  if (ec)
+    throw IoError(fmt::format("cannot create output folder '{}': {}", opt.out_dir, ec.message()));
+  if (opt.force) {
+    for (const auto& e : fs::directory_iterator(opt.out_dir, ec)) {
+      const auto fn = e.path().filename().string();
+      if (fn.rfind("particles", 0) == 0 || fn == "series.csv" || fn == "run.json")
+        fs::remove(e.path(), ec);
+    }
+  }
+  return c.dimension == 2 ? run_dim<2>(c, opt) : run_dim<3>(c, opt);
+}
+
+}  // namespace talus::app

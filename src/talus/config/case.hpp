@@ -1,0 +1,136 @@
+#pragma once
+// Plain, validated description of a case. No YAML types here: the reader in io/ fills these
+// structs and checks them; the solver only ever sees these. Units are SI and stated per field.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace talus::config {
+
+enum class Kind : std::uint8_t { Fluid = 0, Solid = 1, Wall = 2, Dummy = 3 };
+
+struct Material {
+  std::string name;
+  Kind kind = Kind::Fluid;            // fluid | solid | wall (dummy layers take the wall's)
+  double density = 1000.0;            // kg/m^3
+  double kinematic_viscosity = 0.0;   // m^2/s, fluids only
+  double friction_coefficient = 0.0;  // -, solids (and walls: wall friction)
+
+  bool operator==(const Material&) const = default;
+};
+
+// Axis-aligned block of one moving material, filled on the lattice of spacing l0 with particle
+// centres at min + (i + 1/2) l0 (so the block's faces are at min and max).
+struct Block {
+  std::string material;
+  std::array<double, 3> min{};  // m (z ignored in 2D)
+  std::array<double, 3> max{};  // m
+
+  bool operator==(const Block&) const = default;
+};
+
+// Rectangular tank: inner faces at min and max, open top (the face against gravity), with
+// wall_layers of wall particles and dummy_layers of dummy particles outside the inner faces.
+struct Tank {
+  std::string material;
+  std::array<double, 3> min{};  // m, inner floor corner
+  std::array<double, 3> max{};  // m, inner top corner (the top is open)
+  int wall_layers = 1;
+  int dummy_layers = 2;
+
+  bool operator==(const Tank&) const = default;
+};
+
+enum class SourceTerm { Mixed, Density };                  // PPE source (method 6.2)
+enum class DensityAt { StepStart, Predicted };             // which n enters the mixed source
+enum class Gradient { Standard, Corrected };               // pressure gradient (method 4, 10.1)
+enum class CompressibilityRhs { None, PreviousPressure };  // alpha P^n term on the RHS
+enum class Preconditioner { Jacobi, IncompleteCholesky };
+
+struct Numerics {
+  double re_over_l0 = 2.1;  // -, influence radius of every operator
+  SourceTerm source = SourceTerm::Mixed;
+  double gamma = 0.01;  // -, relaxation of the density term in the mixed source
+  DensityAt density_at = DensityAt::StepStart;
+  double alpha = 1.0e-9;  // 1/Pa, quasi-compressibility
+  CompressibilityRhs compressibility_rhs = CompressibilityRhs::PreviousPressure;
+  Gradient gradient = Gradient::Corrected;
+  double pmin_weight = 0.25;                 // -, P_ref = P_i - w (P_i - Pmin_i); 1 = plain Pmin
+  bool wall_row_flux = true;                 // fluid-wall divergence flux counted on the wall row
+  bool wall_dirichlet_above_surface = true;  // wall at/above an adjacent surface particle: P=0
+  double surface_beta = 0.97;                // -, n* < beta n0 ...
+  double surface_beta_count = 0.85;          // -, ... and N < beta_N N0
+  double stabilising_viscosity = 0.0;        // m^2/s, numerical viscosity added to every moving
+                                             // particle (0 = off; method 10.1)
+  double collision_distance = 0.5;           // -, alpha_c: pairs closer than alpha_c l0 collide
+  double restitution = 0.2;                  // -, collision restitution coefficient
+  double courant = 0.2;                      // -, dt <= C l0 / max|u|
+  double viscous_number = 0.125;             // -, dt <= k l0^2 / nu
+  double dt_max = 1.0e-3;                    // s
+  double dt_min = 1.0e-7;                    // s, below this the run stops
+  std::optional<double> dt_fixed;            // s, fixed step (benchmarks); Courant still checked
+  Preconditioner preconditioner =
+      Preconditioner::IncompleteCholesky;  // IC(0): 34 vs 147 it (fluid2)
+  double ppe_tolerance = 1.0e-8;           // -, relative residual |r|/|b|
+  int ppe_max_iterations = 2000;
+
+  bool operator==(const Numerics&) const = default;
+};
+
+struct Output {
+  double interval = 0.05;  // s of simulated time between VTU frames
+
+  bool operator==(const Output&) const = default;
+};
+
+struct Case {
+  std::string name;
+  std::string source_file;  // path of the case file read
+  int dimension = 2;
+  double l0 = 0.005;                               // m, particle spacing
+  std::array<double, 3> gravity{0.0, -9.81, 0.0};  // m/s^2
+  std::array<double, 3> domain_min{};              // m, particles leaving the domain are removed
+  std::array<double, 3> domain_max{};              // m
+  double end_time = 1.0;                           // s
+  std::vector<Material> materials;
+  std::vector<Block> blocks;
+  std::vector<Tank> tanks;
+  Numerics numerics;
+  Output output;
+  std::optional<long> max_steps;  // stop after this many steps (tests, previews)
+
+  bool operator==(const Case&) const = default;
+};
+
+const char* to_string(Kind k);
+const char* to_string(SourceTerm v);
+const char* to_string(DensityAt v);
+const char* to_string(Gradient v);
+const char* to_string(CompressibilityRhs v);
+const char* to_string(Preconditioner v);
+
+int material_index(const Case& c, const std::string& name);  // -1 when absent
+
+// One problem of meaning in a Case, found by validate(). `path` is the key in the case-file
+// schema (docs/case-format.md), e.g. "numerics.courant" or "geometry.blocks.1"; the message reads
+// "path: found 'found', expected expected". `inputs` are the other keys the check depends on (a
+// reader that could not read one of them drops the issue as a consequence of that error).
+struct Issue {
+  std::string path;
+  std::string found;
+  std::string expected;
+  std::vector<std::string> inputs;
+};
+
+// Every problem of meaning in c (ranges, names, kinds, geometry), all at once; empty = valid.
+std::vector<Issue> validate(const Case& c);
+
+// The candidate closest to word by edit distance (insert, delete, substitute, swap adjacent),
+// when that distance is <= max_distance and <= max(1, word.size() / 2); "" otherwise (the
+// first of equally close candidates wins). For "did you mean" hints.
+std::string closest(const std::string& word, const std::vector<std::string>& candidates,
+                    int max_distance = 3);
+
+}  // namespace talus::config

@@ -1,0 +1,72 @@
+#pragma once
+// The one place where OpenMP appears. Loops are over particle indices; every reduction is
+// computed per-thread in a fixed static partition and combined in thread order, so results are
+// reproducible for a given thread count.
+#include <algorithm>
+#include <vector>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "talus/core/types.hpp"
+
+namespace talus::par {
+
+inline int max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+inline void set_threads(int n) {
+#ifdef _OPENMP
+  if (n > 0) omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
+}
+
+// body(i) for i in [0, n), static schedule.
+template <class F>
+void for_each(Index n, F&& body) {
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) body(i);
+}
+
+// Deterministic reduction: each thread reduces a contiguous static block, blocks are combined in
+// order. combine(a, b) must be associative.
+template <class T, class F, class C>
+T reduce(Index n, T init, F&& value, C&& combine) {
+  const int nt = max_threads();
+  std::vector<T> part(static_cast<size_t>(nt), init);
+#pragma omp parallel num_threads(nt)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num();
+    const int nth = omp_get_num_threads();
+#else
+    const int t = 0, nth = 1;
+#endif
+    const Index chunk = (n + nth - 1) / nth;
+    const Index b = std::min<Index>(n, chunk * t), e = std::min<Index>(n, b + chunk);
+    T acc = init;
+    for (Index i = b; i < e; ++i) acc = combine(acc, value(i));
+    part[static_cast<size_t>(t)] = acc;
+  }
+  T acc = init;
+  for (const T& p : part) acc = combine(acc, p);
+  return acc;
+}
+
+template <class F>
+Real sum(Index n, F&& value) {
+  return reduce<Real>(n, 0.0, value, [](Real a, Real b) { return a + b; });
+}
+template <class F>
+Real max(Index n, F&& value) {
+  return reduce<Real>(n, 0.0, value, [](Real a, Real b) { return std::max(a, b); });
+}
+
+}  // namespace talus::par

@@ -1,0 +1,16 @@
+#pragma once
+// Particles of a case: blocks of moving material on the lattice, tanks of wall + dummy layers.
+#include "talus/config/case.hpp"
+#include "talus/particles/particle_set.hpp"
+
+namespace talus::geometry {
+
+// Block: particle centres at min + (i + 1/2) l0 along every axis, i = 0 .. round((max-min)/l0)-1.
+// Tank: lattice sites outside the inner box [min, max], within wall_layers + dummy_layers of it,
+// below the open top (the top is the max face of the last axis: y in 2D, z in 3D). A site's layer
+// is how many spacings it lies outside the box (the largest over the axes); layers 0 ..
+// wall_layers-1 are wall particles, the rest dummies.
+template <int D>
+ParticleSet<D> build_particles(const config::Case& c);
+
+}  // namespace talus::geometry

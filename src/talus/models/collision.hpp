@@ -1,0 +1,29 @@
+#pragma once
+// Collision model (Koshizuka & Oka style, method 5 step 4): a pair closer than alpha_c l0 that is
+// approaching exchanges an impulse along the line of centres with restitution e:
+//   du_i = -(1 + e) m_j/(m_i + m_j) ((u_i - u_j) . n) n,   n = r_ij/|r_ij|,
+// wall and dummy particles have infinite mass. Evaluated in gather form from the velocities at
+// the start of the phase, so the result does not depend on the loop order; positions move by
+// dt du_i.
+#include <vector>
+
+#include "talus/config/case.hpp"
+#include "talus/neighbors/neighbor_list.hpp"
+
+namespace talus::models {
+
+struct CollisionParams {
+  Real distance = 0.5;     // -, alpha_c (times l0)
+  Real restitution = 0.2;  // -
+};
+
+template <int D>
+struct Collision {
+  static constexpr const char* name = "collision";
+  // Returns the number of particles whose velocity was changed.
+  static Index apply(const NeighborList& nl, const std::vector<config::Kind>& kind,
+                     const std::vector<Real>& rho, Real l0, const CollisionParams& par, Real dt,
+                     std::vector<Vec<D>>& x, std::vector<Vec<D>>& u);
+};
+
+}  // namespace talus::models

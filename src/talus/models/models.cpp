@@ -1,0 +1,65 @@
+#include "talus/core/parallel.hpp"
+#include "talus/models/collision.hpp"
+#include "talus/models/viscosity.hpp"
+
+namespace talus::models {
+
+using config::Kind;
+
+template <int D>
+void Viscosity<D>::add(const ops::Support<D>& s, const std::vector<Kind>& kind,
+                       const std::vector<Vec<D>>& u, const std::vector<Real>& nu, Real nu_stab,
+                       std::vector<Vec<D>>& acc) {
+  const Real a = 2.0 * D / (s.lambda * s.n0);
+  par::for_each(static_cast<Index>(u.size()), [&](Index i) {
+    if (kind[i] != Kind::Fluid && kind[i] != Kind::Solid) return;
+    if (nu[i] <= 0.0 && nu_stab <= 0.0) return;
+    Vec<D> all = Vec<D>::Zero(), mov = Vec<D>::Zero();
+    for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
+      const Index j = s.nl.index[k];
+      const Vec<D> t = (u[j] - u[i]) * s.w(k);
+      all += t;
+      if (kind[j] == Kind::Fluid || kind[j] == Kind::Solid) mov += t;
+    }
+    acc[i] += a * (nu[i] * all + nu_stab * mov);
+  });
+}
+
+template <int D>
+Index Collision<D>::apply(const NeighborList& nl, const std::vector<Kind>& kind,
+                          const std::vector<Real>& rho, Real l0, const CollisionParams& par,
+                          Real dt, std::vector<Vec<D>>& x, std::vector<Vec<D>>& u) {
+  const Index n = static_cast<Index>(u.size());
+  const Real d2 = par.distance * par.distance * l0 * l0;
+  std::vector<Vec<D>> du(static_cast<size_t>(n), Vec<D>::Zero());
+  std::vector<std::uint8_t> hit(static_cast<size_t>(n), 0);
+  par::for_each(n, [&](Index i) {
+    if (kind[i] != Kind::Fluid && kind[i] != Kind::Solid) return;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      if (nl.r2[k] >= d2) continue;
+      const Index j = nl.index[k];
+      const Vec<D> nrm = (x[j] - x[i]) / std::sqrt(nl.r2[k]);
+      const Real vn = (u[i] - u[j]).dot(nrm);
+      if (vn <= 0.0) continue;  // separating
+      const bool j_fixed = kind[j] == Kind::Wall || kind[j] == Kind::Dummy;
+      const Real share = j_fixed ? 1.0 : rho[j] / (rho[i] + rho[j]);
+      du[i] -= (1.0 + par.restitution) * share * vn * nrm;
+      hit[i] = 1;
+    }
+  });
+  Index changed = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (!hit[i]) continue;
+    ++changed;
+    u[i] += du[i];
+    x[i] += dt * du[i];
+  }
+  return changed;
+}
+
+template struct Viscosity<2>;
+template struct Viscosity<3>;
+template struct Collision<2>;
+template struct Collision<3>;
+
+}  // namespace talus::models

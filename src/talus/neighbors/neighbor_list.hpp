@@ -1,0 +1,39 @@
+#pragma once
+// Neighbour list in compressed rows, built from a uniform cell grid (cell size = search radius)
+// with a counting sort. Row i lists every j != i with |x_j - x_i| < radius, in a deterministic
+// order (cell by cell, then by particle index), and the squared distance of the pair.
+#include <vector>
+
+#include "talus/core/types.hpp"
+
+namespace talus {
+
+struct NeighborList {
+  std::vector<Index> offset;  // size N + 1
+  std::vector<Index> index;   // neighbour j
+  std::vector<Real> r2;       // |x_j - x_i|^2, m^2
+
+  Index rows() const { return offset.empty() ? 0 : static_cast<Index>(offset.size()) - 1; }
+  Index begin(Index i) const { return offset[static_cast<size_t>(i)]; }
+  Index end(Index i) const { return offset[static_cast<size_t>(i) + 1]; }
+  Index count(Index i) const { return end(i) - begin(i); }
+  size_t pairs() const { return index.size(); }
+};
+
+// Reusable builder: keeps its buffers between calls so a rebuild allocates nothing once warm.
+template <int D>
+class NeighborSearch {
+ public:
+  void build(const std::vector<Vec<D>>& x, Real radius, NeighborList& out);
+
+ private:
+  std::vector<Index> cell_of_;     // cell of each particle
+  std::vector<Index> cell_start_;  // counting-sort offsets, size cells + 1
+  std::vector<Index> sorted_;      // particle indices ordered by cell
+};
+
+// O(N^2) reference, for tests only.
+template <int D>
+NeighborList brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius);
+
+}  // namespace talus

@@ -1,0 +1,111 @@
+#pragma once
+// The MPS discrete operators (Koshizuka & Oka 1996; method.md section 4), on a neighbour list
+// whose radius is re. r_ij = x_j - x_i, w_ij = w(|r_ij|), d the dimension.
+// Each operator works on row i only (gather form): rows are independent, loops parallelise and
+// results do not depend on the thread count.
+#include <vector>
+
+#include "talus/core/types.hpp"
+#include "talus/kernel/weight.hpp"
+#include "talus/neighbors/neighbor_list.hpp"
+
+namespace talus::ops {
+
+template <int D>
+struct Support {
+  const std::vector<Vec<D>>& x;
+  const NeighborList& nl;
+  Real re2;     // re^2, m^2
+  Real n0;      // reference number density
+  Real lambda;  // m^2, Laplacian model constant
+
+  Real w(Index k) const { return kernel::weight_r2(nl.r2[static_cast<size_t>(k)], re2); }
+  Vec<D> r(Index i, Index k) const {
+    return x[static_cast<size_t>(nl.index[static_cast<size_t>(k)])] - x[static_cast<size_t>(i)];
+  }
+};
+
+// n_i = sum_{j != i} w_ij   (paper eq. 5)
+template <int D, class Use>
+Real number_density(const Support<D>& s, Index i, Use&& use) {
+  Real n = 0.0;
+  for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k)
+    if (use(s.nl.index[static_cast<size_t>(k)])) n += s.w(k);
+  return n;
+}
+
+// <div u>_i = (d/n0) sum_j (u_j - u_i) . r_ij w_ij / r^2, with factor(j) in {0, 1, 2} per pair
+// (the wall-row flux treatment of method 10.1 (a) needs 0 and 2).
+template <int D, class Factor>
+Real divergence(const Support<D>& s, const std::vector<Vec<D>>& u, Index i, Factor&& factor) {
+  Real acc = 0.0;
+  const Vec<D>& ui = u[static_cast<size_t>(i)];
+  for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
+    const Index j = s.nl.index[static_cast<size_t>(k)];
+    const Real f = factor(j);
+    if (f == 0.0) continue;
+    acc += f * (u[static_cast<size_t>(j)] - ui).dot(s.r(i, k)) * s.w(k) /
+           s.nl.r2[static_cast<size_t>(k)];
+  }
+  return acc * D / s.n0;
+}
+
+// <lap v>_i = (2d/(lambda n0)) sum_j (v_j - v_i) w_ij
+template <int D, class Use>
+Vec<D> laplacian(const Support<D>& s, const std::vector<Vec<D>>& v, Index i, Use&& use) {
+  Vec<D> acc = Vec<D>::Zero();
+  const Vec<D>& vi = v[static_cast<size_t>(i)];
+  for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
+    const Index j = s.nl.index[static_cast<size_t>(k)];
+    if (use(j)) acc += (v[static_cast<size_t>(j)] - vi) * s.w(k);
+  }
+  return acc * (2.0 * D / (s.lambda * s.n0));
+}
+
+// Scalar Laplacian, same formula.
+template <int D, class Use>
+Real laplacian(const Support<D>& s, const std::vector<Real>& phi, Index i, Use&& use) {
+  Real acc = 0.0;
+  const Real pi = phi[static_cast<size_t>(i)];
+  for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
+    const Index j = s.nl.index[static_cast<size_t>(k)];
+    if (use(j)) acc += (phi[static_cast<size_t>(j)] - pi) * s.w(k);
+  }
+  return acc * (2.0 * D / (s.lambda * s.n0));
+}
+
+// Gradient with a reference value phi_ref instead of phi_i:
+//   standard:  <grad phi>_i = (d/n0) sum_j (phi_j - phi_ref) r_ij w_ij / r^2
+//   corrected: <grad phi>_i = C_i^{-1} (1/n0) sum_j (phi_j - phi_ref) r_ij w_ij / r^2,
+//              C_i = (1/n0) sum_j r_ij r_ij^T w_ij / r^2   (the corrective matrix; on a full
+//              lattice C_i = I/d, so both forms agree there; it makes the gradient exact for
+//              linear fields on any support, including truncated support at the free surface).
+// With phi_ref = min(phi_i, phi_j) this is the minimum-pressure form, every pair repulsive.
+// The corrected form falls back to the standard one where C_i is ill-conditioned (fewer than
+// D independent neighbour directions), reported through *fallback.
+template <int D, class Use>
+Vec<D> gradient(const Support<D>& s, const std::vector<Real>& phi, Real phi_ref, Index i,
+                bool corrected, Use&& use, bool* fallback = nullptr) {
+  Vec<D> g = Vec<D>::Zero();
+  Mat<D> c = Mat<D>::Zero();
+  for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
+    const Index j = s.nl.index[static_cast<size_t>(k)];
+    if (!use(j)) continue;
+    const Vec<D> r = s.r(i, k);
+    const Real ww = s.w(k) / s.nl.r2[static_cast<size_t>(k)];
+    g += (phi[static_cast<size_t>(j)] - phi_ref) * ww * r;
+    if (corrected) c += ww * (r * r.transpose());
+  }
+  if (corrected) {
+    c /= s.n0;
+    // Well-conditioned when det(C) is a reasonable fraction of the full-lattice (1/d)^d.
+    const Real det = c.determinant();
+    Real full = 1.0;
+    for (int d = 0; d < D; ++d) full /= D;
+    if (det > 0.05 * full) return c.inverse() * (g / s.n0);
+    if (fallback) *fallback = true;
+  }
+  return g * (static_cast<Real>(D) / s.n0);
+}
+
+}  // namespace talus::ops

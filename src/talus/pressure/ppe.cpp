@@ -1,0 +1,145 @@
+#include "talus/pressure/ppe.hpp"
+
+#include <algorithm>
+
+#include "talus/core/parallel.hpp"
+
+namespace talus::pressure {
+
+using config::Kind;
+
+namespace {
+inline bool moving(Kind k) {
+  return k == Kind::Fluid || k == Kind::Solid;
+}
+}  // namespace
+
+template <int D>
+void detect_free_surface(const ops::Support<D>& s, const std::vector<Kind>& kind,
+                         const std::vector<Real>& n_star, Real n0, int count0,
+                         const config::Numerics& num, const Vec<D>& up, Real l0,
+                         std::vector<std::uint8_t>& surface) {
+  const Index n = static_cast<Index>(kind.size());
+  surface.assign(static_cast<size_t>(n), 0);
+  par::for_each(n, [&](Index i) {
+    if (kind[i] == Kind::Dummy) return;
+    surface[i] =
+        (n_star[i] < num.surface_beta * n0 && s.nl.count(i) < num.surface_beta_count * count0) ? 1
+                                                                                               : 0;
+  });
+  if (!num.wall_dirichlet_above_surface) return;
+  const Real adj2 = 2.25 * l0 * l0;
+  const Real tol = 1e-3 * l0;
+  std::vector<std::uint8_t> extra(static_cast<size_t>(n), 0);
+  par::for_each(n, [&](Index i) {
+    if (kind[i] != Kind::Wall || surface[i]) return;
+    const Real hi = s.x[i].dot(up);
+    for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
+      const Index j = s.nl.index[k];
+      if (s.nl.r2[k] > adj2 || !moving(kind[j]) || !surface[j]) continue;
+      if (hi >= s.x[j].dot(up) - tol) {
+        extra[i] = 1;
+        return;
+      }
+    }
+  });
+  for (Index i = 0; i < n; ++i) surface[i] |= extra[i];
+}
+
+template <int D>
+PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) {
+  const auto& s = in.s;
+  const auto& num = in.num;
+  const Index n = static_cast<Index>(in.kind.size());
+  const Real dt = in.dt, dt2 = dt * dt;
+  const Real a_lap = 2.0 * D / (s.lambda * s.n0);
+  const Real alpha_dt2 = num.alpha / dt2;
+
+  auto is_unknown = [&](Index i) { return in.kind[i] != Kind::Dummy && !in.dirichlet[i]; };
+  unknown_of_.assign(static_cast<size_t>(n), -1);
+  particle_of_.clear();
+  for (Index i = 0; i < n; ++i)
+    if (is_unknown(i)) {
+      unknown_of_[i] = static_cast<Index>(particle_of_.size());
+      particle_of_.push_back(i);
+    }
+  const Index m = static_cast<Index>(particle_of_.size());
+  a_.n = m;
+  a_.offset.assign(static_cast<size_t>(m) + 1, 0);
+  par::for_each(m, [&](Index r) {
+    const Index i = particle_of_[r];
+    Index c = 1;
+    for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k)
+      if (unknown_of_[s.nl.index[k]] >= 0 && s.w(k) > 0.0) ++c;
+    a_.offset[r + 1] = c;
+  });
+  for (Index r = 0; r < m; ++r) a_.offset[r + 1] += a_.offset[r];
+  a_.col.resize(static_cast<size_t>(a_.offset[m]));
+  a_.val.resize(static_cast<size_t>(a_.offset[m]));
+  a_.diag.resize(static_cast<size_t>(m));
+  b_.resize(static_cast<size_t>(m));
+  xk_.resize(static_cast<size_t>(m));
+
+  const bool rhs_pn = num.compressibility_rhs == config::CompressibilityRhs::PreviousPressure;
+  const bool mixed = num.source == config::SourceTerm::Mixed;
+  const auto& n_src = (num.density_at == config::DensityAt::StepStart) ? in.n_start : in.n_star;
+
+  par::for_each(m, [&](Index r) {
+    const Index i = particle_of_[r];
+    Index w = a_.offset[r];
+    const Index diag_pos = w++;
+    Real diag = alpha_dt2;
+    for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
+      const Index j = s.nl.index[k];
+      if (in.kind[j] == Kind::Dummy) continue;
+      const Real wk = s.w(k);
+      if (wk <= 0.0) continue;
+      const Real c = a_lap * wk * 2.0 / (in.rho[i] + in.rho[j]);
+      diag += c;
+      if (unknown_of_[j] >= 0) {
+        a_.col[w] = unknown_of_[j];
+        a_.val[w] = -c;
+        ++w;
+      }
+    }
+    a_.col[diag_pos] = r;
+    a_.val[diag_pos] = diag;
+    a_.diag[r] = diag;
+
+    Real rhs;  // right-hand side of the original (unflipped) equation
+    if (mixed) {
+      const bool wall_row = in.kind[i] == Kind::Wall;
+      auto factor = [&](Index j) -> Real {
+        if (!num.wall_row_flux) return 1.0;
+        const bool jm = moving(in.kind[j]);
+        if (wall_row) return jm ? 2.0 : 0.0;
+        return jm ? 1.0 : 0.0;
+      };
+      const Real div = ops::divergence(s, in.u_star, i, factor);
+      rhs = div / dt - num.gamma / dt2 * (n_src[i] - s.n0) / s.n0;
+    } else {
+      rhs = -(in.n_star[i] - s.n0) / (s.n0 * dt2);
+    }
+    b_[r] = -rhs + (rhs_pn ? alpha_dt2 * p[i] : 0.0);
+    xk_[r] = p[i];
+  });
+
+  PpeReport rep;
+  rep.unknowns = m;
+  rep.solve = cg_.solve(
+      a_, b_, xk_, SolverOptions{num.ppe_tolerance, num.ppe_max_iterations, num.preconditioner});
+  std::fill(p.begin(), p.end(), 0.0);
+  par::for_each(m, [&](Index r) { p[particle_of_[r]] = std::max<Real>(0.0, xk_[r]); });
+  return rep;
+}
+
+template void detect_free_surface<2>(const ops::Support<2>&, const std::vector<Kind>&,
+                                     const std::vector<Real>&, Real, int, const config::Numerics&,
+                                     const Vec<2>&, Real, std::vector<std::uint8_t>&);
+template void detect_free_surface<3>(const ops::Support<3>&, const std::vector<Kind>&,
+                                     const std::vector<Real>&, Real, int, const config::Numerics&,
+                                     const Vec<3>&, Real, std::vector<std::uint8_t>&);
+template class PressureSolver<2>;
+template class PressureSolver<3>;
+
+}  // namespace talus::pressure

@@ -1,0 +1,64 @@
+#pragma once
+// Pressure Poisson equation of the semi-implicit MPS step (method.md section 6):
+//   (1/rho) <lap P>_i - (alpha/dt^2) P_i
+//       = (1/dt) <div u*>_i - (gamma/dt^2) (n_i - n0)/n0 - (alpha/dt^2) P^n_i      (mixed)
+//   or  = -(1/dt^2) (n*_i - n0)/n0 - (alpha/dt^2) P^n_i                              (density)
+// The P^n term is optional (CompressibilityRhs). The system is assembled with the sign flipped,
+//   sum_j c_ij (P_i - P_j) + (alpha/dt^2) P_i = b_i,   c_ij = (2d/(lambda n0)) w_ij
+//   2/(rho_i+rho_j),
+// which is symmetric positive definite over the unknowns (fluid, solid and wall particles that are
+// not Dirichlet); Dirichlet (free-surface) particles hold P = 0, dummies take no part.
+#include <vector>
+
+#include "talus/config/case.hpp"
+#include "talus/operators/mps.hpp"
+#include "talus/pressure/linear_solver.hpp"
+
+namespace talus::pressure {
+
+// Lee et al. (2011) two conditions: surface when n*_i < beta n0 and N_i < beta_N N0. Applied to
+// moving and wall particles; dummies never. When wall_above_surface is set, a wall particle with
+// a surface moving particle within 1.5 l0 whose height (against gravity) is not above the wall
+// particle's is also Dirichlet (method 10.1 (c)).
+template <int D>
+void detect_free_surface(const ops::Support<D>& s, const std::vector<config::Kind>& kind,
+                         const std::vector<Real>& n_star, Real n0, int count0,
+                         const config::Numerics& num, const Vec<D>& up, Real l0,
+                         std::vector<std::uint8_t>& surface);
+
+template <int D>
+struct PpeInput {
+  const ops::Support<D>& s;
+  const std::vector<config::Kind>& kind;
+  const std::vector<Vec<D>>& u_star;  // m/s, predicted velocity
+  const std::vector<Real>& rho;       // kg/m^3 per particle
+  const std::vector<Real>& n_star;    // number density at x*
+  const std::vector<Real>& n_start;   // number density at x^n (mixed source, step-start)
+  const std::vector<std::uint8_t>& dirichlet;
+  const config::Numerics& num;
+  Real dt;  // s
+};
+
+struct PpeReport {
+  Index unknowns = 0;
+  SolveReport solve;
+};
+
+template <int D>
+class PressureSolver {
+ public:
+  // p holds P^n on entry (warm start and the alpha P^n term), P^{n+1} on exit; negative
+  // pressure is clamped to 0; Dirichlet and dummy particles get 0.
+  PpeReport solve(const PpeInput<D>& in, std::vector<Real>& p);
+
+  const CsrMatrix& matrix() const { return a_; }
+  const std::vector<Real>& rhs() const { return b_; }
+
+ private:
+  CsrMatrix a_;
+  std::vector<Real> b_, xk_;
+  std::vector<Index> unknown_of_, particle_of_;
+  ConjugateGradient cg_;
+};
+
+}  // namespace talus::pressure

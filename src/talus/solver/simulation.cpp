@@ -1,0 +1,226 @@
+#include "talus/solver/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "talus/core/error.hpp"
+#include "talus/core/parallel.hpp"
+#include "talus/geometry/build.hpp"
+#include "talus/models/collision.hpp"
+#include "talus/models/viscosity.hpp"
+
+namespace talus {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+template <int D>
+Simulation<D>::Simulation(const config::Case& c) : case_cfg_(c) {
+  if (c.dimension != D) throw std::logic_error("Simulation: dimension mismatch");
+  ps_ = geometry::build_particles<D>(c);
+  re_ = c.numerics.re_over_l0 * c.l0;
+  derived_.re = re_;
+  derived_.ref = kernel::lattice_reference<D>(c.l0, re_);
+  for (int d = 0; d < D; ++d) gravity_[d] = c.gravity[d];
+  const Real gnorm = gravity_.norm();
+  up_ = gnorm > 0 ? Vec<D>(-gravity_ / gnorm) : Vec<D>::Unit(D - 1);
+  refresh_material_arrays();
+  for (auto k : ps_.kind) ++derived_.count_by_kind[static_cast<size_t>(k)];
+  Real nu_max = 0.0, rho_max = 0.0;
+  for (const auto& m : c.materials) {
+    if (m.kind == Kind::Fluid) nu_max = std::max(nu_max, m.kinematic_viscosity);
+    if (m.kind == Kind::Fluid || m.kind == Kind::Solid) rho_max = std::max(rho_max, m.density);
+  }
+  nu_max += c.numerics.stabilising_viscosity;
+  derived_.dt_viscous = nu_max > 0 ? c.numerics.viscous_number * c.l0 * c.l0 / nu_max
+                                   : std::numeric_limits<Real>::infinity();
+  derived_.sound_speed = c.numerics.alpha > 0 && rho_max > 0
+                             ? 1.0 / std::sqrt(rho_max * c.numerics.alpha)
+                             : std::numeric_limits<Real>::infinity();
+  dt_ = choose_dt(0.0);
+  derived_.first_dt = dt_;
+  // Initial number density (for the step-start source of the first step) and diagnostics.
+  search_.build(ps_.x, re_, nl_);
+  const auto s = support(nl_);
+  par::for_each(ps_.size(),
+                [&](Index i) { ps_.n[i] = ops::number_density(s, i, [](Index) { return true; }); });
+}
+
+template <int D>
+void Simulation<D>::refresh_material_arrays() {
+  const Index n = ps_.size();
+  rho_.resize(static_cast<size_t>(n));
+  nu_.resize(static_cast<size_t>(n));
+  for (Index i = 0; i < n; ++i) {
+    const auto& m = case_cfg_.materials[static_cast<size_t>(ps_.material[i])];
+    rho_[i] = m.density;
+    nu_[i] = 0.0;
+    if (m.kind == Kind::Fluid) nu_[i] = m.kinematic_viscosity;
+  }
+}
+
+template <int D>
+Real Simulation<D>::choose_dt(Real max_speed) const {
+  const auto& num = case_cfg_.numerics;
+  if (num.dt_fixed) return *num.dt_fixed;
+  Real dt = std::min(num.dt_max, derived_.dt_viscous);
+  if (max_speed > 0) dt = std::min(dt, num.courant * case_cfg_.l0 / max_speed);
+  return dt;
+}
+
+template <int D>
+StepReport Simulation<D>::advance(Real until) {
+  const auto& num = case_cfg_.numerics;
+  const Index n = ps_.size();
+  Real dt = dt_;
+  if (!num.dt_fixed && until > time_ && time_ + dt > until) dt = until - time_;
+  if (dt < num.dt_min) {
+    std::ostringstream m;
+    m << "time step " << dt << " s fell below dt_min = " << num.dt_min << " s at step " << steps_
+      << ", t = " << time_ << " s (max speed " << last_.max_speed
+      << " m/s): the run is blowing up; try a smaller courant number or check the geometry";
+    throw NumericalError(m.str());
+  }
+  StepReport rep;
+
+  // 1. Neighbours at x^n; number density at the start of the step.
+  auto t0 = Clock::now();
+  search_.build(ps_.x, re_, nl_);
+  times_.neighbors += since(t0);
+  auto s = support(nl_);
+  t0 = Clock::now();
+  n_start_.resize(static_cast<size_t>(n));
+  par::for_each(
+      n, [&](Index i) { n_start_[i] = ops::number_density(s, i, [](Index) { return true; }); });
+
+  // 2. Explicit accelerations: gravity and viscosity.
+  acc_.assign(static_cast<size_t>(n), Vec<D>::Zero());
+  models::Viscosity<D>::add(s, ps_.kind, ps_.u, nu_, case_cfg_.numerics.stabilising_viscosity,
+                            acc_);
+  // 3. Predictor u* = u + dt a, x* = x + dt u* (moving particles only).
+  par::for_each(n, [&](Index i) {
+    if (!is_moving(ps_.kind[i])) return;
+    ps_.u[i] += dt * (acc_[i] + gravity_);
+    ps_.x[i] += dt * ps_.u[i];
+  });
+  times_.explicit_forces += since(t0);
+
+  // Neighbours at x*.
+  t0 = Clock::now();
+  search_.build(ps_.x, re_, nl_);
+  times_.neighbors += since(t0);  // s refers to nl_ and x, now at x*
+
+  // 4. Collisions.
+  t0 = Clock::now();
+  rep.collisions = models::Collision<D>::apply(
+      nl_, ps_.kind, rho_, case_cfg_.l0,
+      models::CollisionParams{num.collision_distance, num.restitution}, dt, ps_.x, ps_.u);
+  times_.collision += since(t0);
+
+  // 5. Number density at x*, free surface.
+  t0 = Clock::now();
+  par::for_each(n,
+                [&](Index i) { ps_.n[i] = ops::number_density(s, i, [](Index) { return true; }); });
+  pressure::detect_free_surface<D>(s, ps_.kind, ps_.n, derived_.ref.n0, derived_.ref.count, num,
+                                   up_, case_cfg_.l0, ps_.surface);
+  times_.density_surface += since(t0);
+
+  // 6. Pressure Poisson equation.
+  t0 = Clock::now();
+  const pressure::PpeInput<D> in{s, ps_.kind, ps_.u, rho_, ps_.n, n_start_, ps_.surface, num, dt};
+  const auto prep = ppe_.solve(in, ps_.p);
+  times_.ppe_assemble_solve += since(t0);
+  rep.ppe_iterations = prep.solve.iterations;
+  rep.ppe_residual = prep.solve.residual;
+  rep.ppe_unknowns = prep.unknowns;
+  if (!prep.solve.converged) {
+    std::ostringstream m;
+    m << "pressure solve did not converge at step " << steps_ + 1 << ", t = " << time_ + dt
+      << " s: residual " << prep.solve.residual << " after " << prep.solve.iterations
+      << " iterations (cap " << num.ppe_max_iterations << ", tolerance " << num.ppe_tolerance
+      << "); raise numerics.ppe_max_iterations or reduce the time step";
+    throw NumericalError(m.str());
+  }
+
+  // 7. Corrector u' = -(dt/rho) <grad P>, minimum-pressure reference (weighted).
+  t0 = Clock::now();
+  const bool corrected = num.gradient == config::Gradient::Corrected;
+  auto uses_pressure = [&](Index j) { return ps_.kind[j] != Kind::Dummy; };
+  acc_.assign(static_cast<size_t>(n), Vec<D>::Zero());
+  par::for_each(n, [&](Index i) {
+    if (!is_moving(ps_.kind[i])) return;
+    Real pmin = ps_.p[i];
+    for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
+      const Index j = nl_.index[k];
+      if (uses_pressure(j)) pmin = std::min(pmin, ps_.p[j]);
+    }
+    const Real pref = ps_.p[i] - num.pmin_weight * (ps_.p[i] - pmin);
+    acc_[i] = -ops::gradient(s, ps_.p, pref, i, corrected, uses_pressure) / rho_[i];
+  });
+  par::for_each(n, [&](Index i) {
+    if (!is_moving(ps_.kind[i])) return;
+    const Vec<D> du = dt * acc_[i];
+    ps_.u[i] += du;
+    ps_.x[i] += dt * du;
+  });
+  times_.corrector += since(t0);
+
+  // Diagnostics, lost particles, next dt.
+  t0 = Clock::now();
+  time_ += dt;
+  ++steps_;
+  const Real vmax = std::sqrt(par::max(n, [&](Index i) -> Real {
+    if (!is_moving(ps_.kind[i])) return 0.0;
+    const Real v2 = ps_.u[i].squaredNorm();
+    return std::isfinite(v2) ? v2 : std::numeric_limits<Real>::infinity();
+  }));
+  if (!std::isfinite(vmax)) {
+    std::ostringstream m;
+    m << "non-finite velocity at step " << steps_ << ", t = " << time_ << " s; particle ids:";
+    int shown = 0;
+    for (Index i = 0; i < n && shown < 10; ++i)
+      if (!ps_.u[i].allFinite() || !ps_.x[i].allFinite()) {
+        m << ' ' << ps_.id[i];
+        ++shown;
+      }
+    m << " (likely cause: time step too large for the pressure, or particles overlapping)";
+    throw NumericalError(m.str());
+  }
+  std::vector<char> keep(static_cast<size_t>(n), 1);
+  Index lost = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (!is_moving(ps_.kind[i])) continue;
+    for (int d = 0; d < D; ++d)
+      if (ps_.x[i][d] < case_cfg_.domain_min[d] || ps_.x[i][d] > case_cfg_.domain_max[d]) {
+        keep[i] = 0;
+        ++lost;
+        break;
+      }
+  }
+  if (lost > 0) {
+    ps_.compact(keep);
+    refresh_material_arrays();
+    lost_total_ += lost;
+  }
+  rep.step = steps_;
+  rep.time = time_;
+  rep.dt = dt;
+  rep.max_speed = vmax;
+  rep.courant = vmax * dt / case_cfg_.l0;
+  rep.lost = lost;
+  dt_ = choose_dt(vmax);
+  times_.diagnostics += since(t0);
+  last_ = rep;
+  return rep;
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace talus

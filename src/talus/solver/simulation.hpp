@@ -1,0 +1,92 @@
+#pragma once
+// The semi-implicit MPS time step (method.md section 5) and the state it advances.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "talus/config/case.hpp"
+#include "talus/kernel/weight.hpp"
+#include "talus/neighbors/neighbor_list.hpp"
+#include "talus/particles/particle_set.hpp"
+#include "talus/pressure/ppe.hpp"
+
+namespace talus {
+
+// Values derived from the case once, printed by `talus check` and written to run.json.
+struct Derived {
+  Real re = 0.0;                         // m
+  kernel::Reference ref;                 // n0, lambda (m^2), N0
+  std::array<Index, 4> count_by_kind{};  // fluid, solid, wall, dummy
+  Real dt_viscous = 0.0;                 // s, 0.125 l0^2 / nu_max (inf when inviscid)
+  Real sound_speed = 0.0;  // m/s, 1/sqrt(rho alpha) (artificial, from the compressibility)
+  Real first_dt = 0.0;     // s
+};
+
+struct StepReport {
+  long step = 0;
+  Real time = 0.0;  // s, after the step
+  Real dt = 0.0;    // s, the step just taken
+  int ppe_iterations = 0;
+  Real ppe_residual = 0.0;
+  Index ppe_unknowns = 0;
+  Real max_speed = 0.0;  // m/s, moving particles
+  Real courant = 0.0;    // max|u| dt / l0
+  Index collisions = 0;
+  Index lost = 0;  // particles removed this step (left the domain)
+};
+
+// Wall time spent in each phase, seconds, accumulated over the run.
+struct PhaseTimes {
+  double neighbors = 0, explicit_forces = 0, collision = 0, density_surface = 0,
+         ppe_assemble_solve = 0, corrector = 0, diagnostics = 0;
+};
+
+template <int D>
+class Simulation {
+ public:
+  explicit Simulation(const config::Case& c);
+
+  // One step of length dt() (clipped so as not to step past `until`). Throws NumericalError on
+  // NaN, a failed pressure solve or a collapsed time step.
+  StepReport advance(Real until);
+
+  Real time() const { return time_; }
+  long steps() const { return steps_; }
+  Real dt() const { return dt_; }
+  const ParticleSet<D>& particles() const { return ps_; }
+  ParticleSet<D>& particles() { return ps_; }
+  const Derived& derived() const { return derived_; }
+  const config::Case& case_() const { return case_cfg_; }
+  const PhaseTimes& phase_times() const { return times_; }
+  Index lost_total() const { return lost_total_; }
+  const StepReport& last() const { return last_; }
+
+  // Density of every particle from its material, kg/m^3.
+  const std::vector<Real>& density() const { return rho_; }
+
+ private:
+  void refresh_material_arrays();
+  Real choose_dt(Real max_speed) const;
+  ops::Support<D> support(const NeighborList& nl) const {
+    return ops::Support<D>{ps_.x, nl, re_ * re_, derived_.ref.n0, derived_.ref.lambda};
+  }
+
+  config::Case case_cfg_;
+  ParticleSet<D> ps_;
+  Derived derived_;
+  Real re_ = 0.0;
+  Vec<D> gravity_, up_;
+  Real time_ = 0.0, dt_ = 0.0;
+  long steps_ = 0;
+  Index lost_total_ = 0;
+  std::vector<Real> rho_, nu_;
+  std::vector<Real> n_start_;
+  std::vector<Vec<D>> acc_, x_old_;
+  NeighborSearch<D> search_;
+  NeighborList nl_;
+  pressure::PressureSolver<D> ppe_;
+  PhaseTimes times_;
+  StepReport last_;
+};
+
+}  // namespace talus

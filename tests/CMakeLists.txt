@@ -1,0 +1,33 @@
+# Unit and verification tests: one executable per folder, discovered by CTest.
+include(GoogleTest)
+file(GLOB_RECURSE unit_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(talus_unit_tests ${unit_srcs})
+target_link_libraries(talus_unit_tests PRIVATE talus_app GTest::gtest_main)
+target_compile_definitions(talus_unit_tests PRIVATE TALUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# One OpenMP thread per test process: ctest runs tests side by side, and spinning OpenMP
+# threads on an oversubscribed machine slow everything down many times over.
+set(TALUS_TEST_ENV "OMP_NUM_THREADS=1")
+gtest_discover_tests(talus_unit_tests PROPERTIES LABELS unit ENVIRONMENT ${TALUS_TEST_ENV}
+                     DISCOVERY_TIMEOUT 60)
+
+file(GLOB_RECURSE verif_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verification/*.cpp)
+if(verif_srcs)
+  add_executable(talus_verification_tests ${verif_srcs})
+  target_link_libraries(talus_verification_tests PRIVATE talus_app GTest::gtest_main)
+  target_compile_definitions(talus_verification_tests PRIVATE TALUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(talus_verification_tests PROPERTIES LABELS verification
+                       ENVIRONMENT ${TALUS_TEST_ENV} DISCOVERY_TIMEOUT 60)
+endif()
+
+# Every case in cases/ must pass `talus check` and run a few steps.
+file(GLOB_RECURSE case_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/*.yaml)
+foreach(cf ${case_files})
+  file(RELATIVE_PATH rel ${CMAKE_SOURCE_DIR}/cases ${cf})
+  string(REPLACE "/" "_" tname ${rel})
+  add_test(NAME cli.check.${tname} COMMAND talus check ${cf})
+  set_tests_properties(cli.check.${tname} PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
+  add_test(NAME cli.run.${tname}
+           COMMAND talus run ${cf} --out ${CMAKE_BINARY_DIR}/test-out/${tname} --force
+                   --max-steps 5 -q)
+  set_tests_properties(cli.run.${tname} PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
+endforeach()

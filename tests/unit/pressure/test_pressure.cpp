@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../lattice.hpp"
+#include "talus/pressure/ppe.hpp"
+
+using namespace talus;
+using config::Kind;
+
+namespace {
+template <int D>
+struct Block {
+  Real l0 = 0.01, re = 0.021;
+  int m;
+  std::vector<Vec<D>> x;
+  NeighborList nl;
+  kernel::Reference ref;
+  explicit Block(int m_) : m(m_) {
+    x = test::lattice<D>(m, l0);
+    NeighborSearch<D> s;
+    s.build(x, re, nl);
+    ref = kernel::lattice_reference<D>(l0, re);
+  }
+  ops::Support<D> support() const { return {x, nl, re * re, ref.n0, ref.lambda}; }
+  // Is site i in the outer layer of the block?
+  bool outer(Index i) const {
+    int rest = i;
+    for (int d = 0; d < D; ++d) {
+      const int c = rest % m;
+      rest /= m;
+      if (c == 0 || c == m - 1) return true;
+    }
+    return false;
+  }
+};
+
+template <int D>
+void surface_is_outer_layer() {
+  Block<D> b(D == 2 ? 12 : 8);
+  const Index n = static_cast<Index>(b.x.size());
+  std::vector<Kind> kind(static_cast<size_t>(n), Kind::Fluid);
+  std::vector<Real> nd(static_cast<size_t>(n));
+  const auto s = b.support();
+  for (Index i = 0; i < n; ++i) nd[i] = ops::number_density(s, i, [](Index) { return true; });
+  config::Numerics num;
+  std::vector<std::uint8_t> surf;
+  Vec<D> up = Vec<D>::Unit(D - 1);
+  pressure::detect_free_surface<D>(s, kind, nd, b.ref.n0, b.ref.count, num, up, b.l0, surf);
+  for (Index i = 0; i < n; ++i) EXPECT_EQ(surf[i] != 0, b.outer(i)) << "site " << i;
+}
+}  // namespace
+
+TEST(FreeSurface, RestingBlockFlagsExactlyItsOuterLayer2D) {
+  surface_is_outer_layer<2>();
+}
+TEST(FreeSurface, RestingBlockFlagsExactlyItsOuterLayer3D) {
+  surface_is_outer_layer<3>();
+}
+
+TEST(ConjugateGradient, SolvesManufacturedPpeSystemBothPreconditioners) {
+  // The PPE matrix of a 20 x 20 block with its outer layer Dirichlet; manufactured solution
+  // P(x, y) = 1000 (1 + x + 2 y^2); b = A P. CG must return P to the solver tolerance.
+  Block<2> b(20);
+  const Index n = static_cast<Index>(b.x.size());
+  std::vector<Kind> kind(static_cast<size_t>(n), Kind::Fluid);
+  std::vector<Real> rho(static_cast<size_t>(n), 1000.0), nd(static_cast<size_t>(n), b.ref.n0);
+  std::vector<Vec<2>> u(static_cast<size_t>(n), Vec<2>::Zero());
+  std::vector<std::uint8_t> dir(static_cast<size_t>(n), 0);
+  for (Index i = 0; i < n; ++i) dir[i] = b.outer(i);
+  config::Numerics num;
+  const auto s = b.support();
+  pressure::PressureSolver<2> ppe;
+  std::vector<Real> p(static_cast<size_t>(n), 0.0);
+  ppe.solve({s, kind, u, rho, nd, nd, dir, num, 1e-3}, p);  // assembles the matrix
+  const auto& a = ppe.matrix();
+  // Symmetric.
+  for (Index r = 0; r < a.n; ++r)
+    for (Index k = a.offset[r]; k < a.offset[r + 1]; ++k) {
+      const Index c = a.col[k];
+      Real back = 0;
+      for (Index q = a.offset[c]; q < a.offset[c + 1]; ++q)
+        if (a.col[q] == r) back = a.val[q];
+      ASSERT_DOUBLE_EQ(a.val[k], back);
+    }
+  std::vector<Real> exact;
+  for (Index i = 0; i < n; ++i)
+    if (!dir[i]) exact.push_back(1000.0 * (1 + b.x[i][0] + 2 * b.x[i][1] * b.x[i][1]));
+  ASSERT_EQ(static_cast<Index>(exact.size()), a.n);
+  std::vector<Real> rhs;
+  a.multiply(exact, rhs);
+  for (auto pc : {config::Preconditioner::Jacobi, config::Preconditioner::IncompleteCholesky}) {
+    pressure::ConjugateGradient cg;
+    std::vector<Real> x(exact.size(), 0.0);
+    const auto rep = cg.solve(a, rhs, x, {1e-10, 1000, pc});
+    EXPECT_TRUE(rep.converged);
+    EXPECT_LE(rep.residual, 1e-10);
+    Real err = 0, ref = 0;
+    for (size_t i = 0; i < x.size(); ++i) {
+      err = std::max(err, std::abs(x[i] - exact[i]));
+      ref = std::max(ref, std::abs(exact[i]));
+    }
+    // Error <= cond(A) * residual; cond of this matrix is O(1e3): 1e-6 relative is a safe bound.
+    EXPECT_LT(err / ref, 1e-6) << config::to_string(pc);
+  }
+}
+
+TEST(ConjugateGradient, IncompleteCholeskyNeedsFewerIterationsThanJacobi) {
+  Block<2> b(40);
+  const Index n = static_cast<Index>(b.x.size());
+  std::vector<Kind> kind(static_cast<size_t>(n), Kind::Fluid);
+  std::vector<Real> rho(static_cast<size_t>(n), 1000.0), nd(static_cast<size_t>(n), b.ref.n0);
+  std::vector<Vec<2>> u(static_cast<size_t>(n), Vec<2>::Zero());
+  std::vector<std::uint8_t> dir(static_cast<size_t>(n), 0);
+  for (Index i = 0; i < n; ++i) dir[i] = b.outer(i);
+  for (Index i = 0; i < n; ++i) u[i][1] = -9.81e-3 * (b.x[i][0] > 0.2 ? 1.0 : 0.5);
+  config::Numerics num;
+  int it[2];
+  for (int k = 0; k < 2; ++k) {
+    num.preconditioner =
+        k ? config::Preconditioner::IncompleteCholesky : config::Preconditioner::Jacobi;
+    pressure::PressureSolver<2> ppe;
+    std::vector<Real> p(static_cast<size_t>(n), 0.0);
+    const auto rep = ppe.solve({b.support(), kind, u, rho, nd, nd, dir, num, 1e-3}, p);
+    ASSERT_TRUE(rep.solve.converged);
+    it[k] = rep.solve.iterations;
+  }
+  EXPECT_LT(it[1] * 2, it[0]) << "Jacobi " << it[0] << ", IC(0) " << it[1];
+}
