@@ -38,6 +38,11 @@ target_compile_definitions(talus_flags INTERFACE TALUS_VERSION="${PROJECT_VERSIO
 if(TALUS_SANITIZE)
   target_compile_options(talus_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                -fno-sanitize-recover=undefined)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ (std::regex,
+  # std::function) when instrumented; they are not in our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(talus_flags INTERFACE -Wno-maybe-uninitialized)
+  endif()
   target_link_options(talus_flags INTERFACE -fsanitize=address,undefined)
 endif()
 

@@ -23,5 +23,8 @@ struct RunOptions {
 
 int run(const RunOptions& opt);
 int check(const std::string& case_file, const std::vector<std::string>& overrides);
+// Angle of repose of the deposit in an output folder (frame nearest at_time, default the last);
+// prints it and writes DIR/repose.json.
+int repose(const std::string& dir, std::optional<double> at_time);
 
 }  // namespace talus::app

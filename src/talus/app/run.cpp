@@ -63,9 +63,9 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
     fs::copy_file(c.source_file, dir + "/case.yaml", fs::copy_options::overwrite_existing, ec);
   }
   io::PvdWriter pvd(dir);
-  io::CsvSeries series(dir + "/series.csv",
-                       {"time_s", "dt_s", "steps", "ppe_iterations", "ppe_residual",
-                        "max_speed_m_s", "kinetic_energy_J", "front_x_m", "height_left_m"});
+  io::CsvSeries series(dir + "/series.csv", {"time_s", "dt_s", "steps", "ppe_iterations",
+                                             "ppe_residual", "max_speed_m_s", "kinetic_energy_J",
+                                             "front_x_m", "height_left_m", "max_solid_speed_m_s"});
   const double x_wall = back_wall_x(c);
   int frame = 0;
   long ppe_iters_since = 0, steps_since = 0;
@@ -79,7 +79,7 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
                 steps_since > 0 ? static_cast<double>(ppe_iters_since) / steps_since : 0.0,
                 last.ppe_residual, last.max_speed,
                 analysis::kinetic_energy(ps, sim.density(), c.l0), analysis::front_x(ps, c.l0),
-                analysis::height_at(ps, x_wall, c.l0)});
+                analysis::height_at(ps, x_wall, c.l0), last.max_solid_speed});
     ppe_iters_since = steps_since = 0;
   };
 
@@ -92,6 +92,8 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   long total_iters = 0;
   int exit_code = Ok;
   std::string failure;
+  double quiet_since = -1.0;  // settle: time since which the solids have been below the threshold
+  bool settled = false;
   try {
     while (sim.time() < end - 1e-12 * end) {
       if (c.max_steps && sim.steps() >= *c.max_steps) break;
@@ -105,6 +107,17 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
           sim.time() >= end - 1e-12 * end) {
         write_output();
         while (next_frame * interval <= sim.time() + 1e-9 * interval) ++next_frame;
+      }
+      if (c.settle.enabled && der.count_by_kind[1] > 0) {
+        if (rep.max_solid_speed >= c.settle.max_speed) {
+          quiet_since = -1.0;
+        } else if (quiet_since < 0) {
+          quiet_since = sim.time();
+        } else if (sim.time() - quiet_since >= c.settle.hold) {
+          settled = true;
+          write_output();
+          break;
+        }
       }
       if (tty && Clock::now() - last_print > std::chrono::milliseconds(250)) {
         last_print = Clock::now();
@@ -159,7 +172,7 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
       .set("corrector", pt.corrector)
       .set("diagnostics", pt.diagnostics);
   run.set("pressure", "gauge (0 at the free surface), Pa");
-  run.set("status", exit_code == Ok ? "completed" : "failed");
+  run.set("status", exit_code != Ok ? "failed" : settled ? "settled" : "completed");
   if (!failure.empty()) run.set("failure", failure);
   io::write_file_atomic(dir + "/run.json", run.dump() + "\n");
 

@@ -71,6 +71,26 @@ const char* to_string(Preconditioner v) {
   return "?";
 }
 
+const char* to_string(Strip v) {
+  switch (v) {
+    case Strip::Sharp:
+      return "sharp";
+    case Strip::Hat:
+      return "hat";
+  }
+  return "?";
+}
+
+const char* to_string(FrictionStage v) {
+  switch (v) {
+    case FrictionStage::Predicted:
+      return "predicted";
+    case FrictionStage::PredictedWithoutGravity:
+      return "predicted-without-gravity";
+  }
+  return "?";
+}
+
 int material_index(const Case& c, const std::string& name) {
   for (std::size_t i = 0; i < c.materials.size(); ++i) {
     if (c.materials[i].name == name) return static_cast<int>(i);
@@ -235,6 +255,24 @@ void check_numerics(const Numerics& n, Checks& ck) {
           "a number in (0, 1)");
   if (n.ppe_max_iterations < 1) {
     ck.add(p + "ppe_max_iterations", std::to_string(n.ppe_max_iterations), "an integer >= 1");
+  }
+  const Friction& f = n.friction;
+  ck.need(f.strip_half_width > 0.0 && f.strip_half_width <= 2.0, p + "friction.strip_half_width",
+          f.strip_half_width, "a number in (0, 2] (times l0)");
+  if (f.iterations < 1 || f.iterations > 1000) {
+    ck.add(p + "friction.iterations", std::to_string(f.iterations), "an integer in [1, 1000]");
+  }
+}
+
+void check_settle(const Case& c, bool end_ok, Checks& ck) {
+  if (!c.settle.enabled) return;  // the defaults of an absent section are never used
+  const Settle& s = c.settle;
+  ck.need(s.max_speed > 0.0, "settle.max_speed", s.max_speed, "a number > 0 (m/s)");
+  if (!(s.hold > 0.0)) {
+    ck.need(false, "settle.hold", s.hold, "a number > 0 (s)");
+  } else if (end_ok) {
+    ck.need(s.hold <= c.end_time, "settle.hold", s.hold,
+            "a number <= time.end (" + num(c.end_time) + " s)", {"time.end"});
   }
 }
 
@@ -436,6 +474,7 @@ std::vector<Issue> validate(const Case& c) {
   check_materials(c, ck);
   check_geometry(c, dim_ok, domain_ok, ck);
   check_numerics(c.numerics, ck);
+  check_settle(c, end_ok, ck);
   return out;
 }
 

@@ -17,6 +17,7 @@ struct Material {
   double density = 1000.0;            // kg/m^3
   double kinematic_viscosity = 0.0;   // m^2/s, fluids only
   double friction_coefficient = 0.0;  // -, solids (and walls: wall friction)
+  bool friction_given = false;        // walls: false = use the solid's coefficient
 
   bool operator==(const Material&) const = default;
 };
@@ -49,6 +50,27 @@ enum class Gradient { Standard, Corrected };               // pressure gradient 
 enum class CompressibilityRhs { None, PreviousPressure };  // alpha P^n term on the RHS
 enum class Preconditioner { Jacobi, IncompleteCholesky };
 
+// Friction of solid particles (method.md 7; docs/solid-model.md has the measured effect of each).
+enum class Strip { Sharp, Hat };         // overburden strip: |dx| < a l0, or a hat of half-width l0
+enum class FrictionStage { Predicted, PredictedWithoutGravity };
+
+struct Friction {
+  Strip strip = Strip::Hat;
+  double strip_half_width = 0.65;        // -, a (times l0) of the sharp strip (paper: 0.65)
+  bool inertia = false;                  // include the relative-inertia load of eq. 6
+  FrictionStage stage = FrictionStage::Predicted;  // on u*, or on u* less this step's gravity
+  int iterations = 20;                   // projected Gauss-Seidel sweeps per step
+  bool operator==(const Friction&) const = default;
+};
+
+// Stop the run once the deposit is at rest: the largest solid speed below max_speed for hold s.
+struct Settle {
+  bool enabled = false;
+  double max_speed = 1.0e-3;             // m/s
+  double hold = 0.5;                     // s
+  bool operator==(const Settle&) const = default;
+};
+
 struct Numerics {
   double re_over_l0 = 2.1;  // -, influence radius of every operator
   SourceTerm source = SourceTerm::Mixed;
@@ -75,6 +97,7 @@ struct Numerics {
       Preconditioner::IncompleteCholesky;  // IC(0): 34 vs 147 it (fluid2)
   double ppe_tolerance = 1.0e-8;           // -, relative residual |r|/|b|
   int ppe_max_iterations = 2000;
+  Friction friction;
 
   bool operator==(const Numerics&) const = default;
 };
@@ -100,6 +123,7 @@ struct Case {
   Numerics numerics;
   Output output;
   std::optional<long> max_steps;  // stop after this many steps (tests, previews)
+  Settle settle;
 
   bool operator==(const Case&) const = default;
 };
@@ -110,6 +134,8 @@ const char* to_string(DensityAt v);
 const char* to_string(Gradient v);
 const char* to_string(CompressibilityRhs v);
 const char* to_string(Preconditioner v);
+const char* to_string(Strip v);
+const char* to_string(FrictionStage v);
 
 int material_index(const Case& c, const std::string& name);  // -1 when absent
 

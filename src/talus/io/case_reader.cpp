@@ -64,6 +64,16 @@ struct Words<config::Preconditioner> {
                                      config::Preconditioner::IncompleteCholesky};
 };
 
+template <>
+struct Words<config::Strip> {
+  static constexpr std::array values{config::Strip::Hat, config::Strip::Sharp};
+};
+template <>
+struct Words<config::FrictionStage> {
+  static constexpr std::array values{config::FrictionStage::Predicted,
+                                     config::FrictionStage::PredictedWithoutGravity};
+};
+
 template <class E>
 std::vector<std::string> words_of() {
   std::vector<std::string> w;
@@ -658,7 +668,7 @@ void read_viscosity(MapReader& m, Context& cx, Material& mat, bool density_ok, b
 void read_friction(MapReader& m, Context& cx, Material& mat, bool required) {
   const std::string mu_key = "friction_coefficient", deg_key = "friction_angle_deg";
   const int which = one_of(m, mu_key, deg_key, required, "a solid material");
-  if (which == 0) m.optional(mu_key, mat.friction_coefficient);
+  if (which == 0) mat.friction_given = m.optional(mu_key, mat.friction_coefficient);
   if (which != 1) return;
   double deg = 0.0;
   cx.suppress(m.path_of(mu_key));  // its value comes from friction_angle_deg
@@ -668,6 +678,7 @@ void read_friction(MapReader& m, Context& cx, Material& mat, bool required) {
     return;
   }
   mat.friction_coefficient = std::tan(deg * std::numbers::pi / 180.0);
+  mat.friction_given = true;
 }
 
 Material read_material(MapReader& m, Context& cx) {
@@ -778,6 +789,20 @@ Case read_document(Context& cx, const YAML::Node& root, const std::string& text,
     for (const auto& k : kNumericsKeys) {
       std::visit([&](auto member) { n.optional(k.key, c.numerics.*member); }, k.member);
     }
+    MapReader f(n, "friction", Need::Optional);
+    auto& fr = c.numerics.friction;
+    f.optional("strip", fr.strip);
+    f.optional("strip_half_width", fr.strip_half_width);
+    f.optional("inertia", fr.inertia);
+    f.optional("stage", fr.stage);
+    f.optional("iterations", fr.iterations);
+  }
+  {
+    // Present = enabled, also when left empty (`settle:` with nothing: the defaults).
+    c.settle.enabled = top.has("settle");
+    MapReader st(top, "settle", Need::Optional);
+    st.optional("max_speed", c.settle.max_speed);
+    st.optional("hold", c.settle.hold);
   }
   return c;
 }
@@ -1042,7 +1067,7 @@ std::string resolved_yaml(const config::Case& c) {
     line(4, "density", text(m.density));
     if (m.kind == Kind::Fluid) {
       line(4, "kinematic_viscosity", text(m.kinematic_viscosity));
-    } else {
+    } else if (m.kind == Kind::Solid || m.friction_given) {
       line(4, "friction_coefficient", text(m.friction_coefficient));
     }
   }
@@ -1073,6 +1098,18 @@ std::string resolved_yaml(const config::Case& c) {
           }
         },
         k.member);
+  }
+  const auto& fr = c.numerics.friction;
+  line(2, "friction", "");
+  line(4, "strip", text(fr.strip));
+  line(4, "strip_half_width", text(fr.strip_half_width));
+  line(4, "inertia", text(fr.inertia));
+  line(4, "stage", text(fr.stage));
+  line(4, "iterations", text(fr.iterations));
+  if (c.settle.enabled) {
+    line(0, "settle", "");
+    line(2, "max_speed", text(c.settle.max_speed));
+    line(2, "hold", text(c.settle.hold));
   }
   return s;
 }

@@ -57,11 +57,20 @@ void Simulation<D>::refresh_material_arrays() {
   const Index n = ps_.size();
   rho_.resize(static_cast<size_t>(n));
   nu_.resize(static_cast<size_t>(n));
+  mu_.resize(static_cast<size_t>(n));
+  // Wall friction: the wall material's coefficient where it gives one, else the solid's.
+  Real mu_solid = 0.0;
+  for (const auto& m : case_cfg_.materials)
+    if (m.kind == Kind::Solid) mu_solid = std::max(mu_solid, m.friction_coefficient);
+  has_solids_ = false;
   for (Index i = 0; i < n; ++i) {
     const auto& m = case_cfg_.materials[static_cast<size_t>(ps_.material[i])];
     rho_[i] = m.density;
     nu_[i] = 0.0;
     if (m.kind == Kind::Fluid) nu_[i] = m.kinematic_viscosity;
+    mu_[i] = m.friction_coefficient;
+    if (m.kind == Kind::Wall && !m.friction_given) mu_[i] = mu_solid;
+    if (ps_.kind[i] == Kind::Solid) has_solids_ = true;
   }
 }
 
@@ -122,6 +131,19 @@ StepReport Simulation<D>::advance(Real until) {
       nl_, ps_.kind, rho_, case_cfg_.l0,
       models::CollisionParams{num.collision_distance, num.restitution}, dt, ps_.x, ps_.u);
   times_.collision += since(t0);
+
+  // Friction of solid particles (method 7), on u* before the pressure solve.
+  if (has_solids_) {
+    t0 = Clock::now();
+    const models::FrictionParams fp{num.friction, case_cfg_.l0, re_};
+    models::Friction<D>::overburden(ps_.x, ps_.kind, rho_, gravity_, fp, p_h_);
+    const auto fr = friction_.apply(nl_, ps_.kind, rho_, mu_, p_h_,
+                                    accel_prev_.empty() ? nullptr : &accel_prev_, gravity_, fp, dt,
+                                    ps_.x, ps_.u);
+    rep.friction_pairs = fr.pairs;
+    rep.friction_sliding = fr.limited;
+    times_.friction += since(t0);
+  }
 
   // 5. Number density at x*, free surface.
   t0 = Clock::now();
@@ -192,6 +214,15 @@ StepReport Simulation<D>::advance(Real until) {
     m << " (likely cause: time step too large for the pressure, or particles overlapping)";
     throw NumericalError(m.str());
   }
+  rep.max_solid_speed = std::sqrt(par::max(n, [&](Index i) -> Real {
+    return ps_.kind[i] == Kind::Solid ? ps_.u[i].squaredNorm() : 0.0;
+  }));
+  if (has_solids_ && num.friction.inertia) {  // (u^{n+1} - u^n)/dt for eq. 6 of the next step
+    accel_prev_.resize(static_cast<size_t>(n));
+    if (u_prev_.size() != ps_.u.size()) u_prev_ = ps_.u;
+    for (Index i = 0; i < n; ++i) accel_prev_[i] = (ps_.u[i] - u_prev_[i]) / dt;
+    u_prev_ = ps_.u;
+  }
   std::vector<char> keep(static_cast<size_t>(n), 1);
   Index lost = 0;
   for (Index i = 0; i < n; ++i) {
@@ -205,6 +236,8 @@ StepReport Simulation<D>::advance(Real until) {
   }
   if (lost > 0) {
     ps_.compact(keep);
+    u_prev_.clear();
+    accel_prev_.clear();
     refresh_material_arrays();
     lost_total_ += lost;
   }

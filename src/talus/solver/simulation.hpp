@@ -6,6 +6,7 @@
 
 #include "talus/config/case.hpp"
 #include "talus/kernel/weight.hpp"
+#include "talus/models/friction.hpp"
 #include "talus/neighbors/neighbor_list.hpp"
 #include "talus/particles/particle_set.hpp"
 #include "talus/pressure/ppe.hpp"
@@ -29,15 +30,18 @@ struct StepReport {
   int ppe_iterations = 0;
   Real ppe_residual = 0.0;
   Index ppe_unknowns = 0;
-  Real max_speed = 0.0;  // m/s, moving particles
-  Real courant = 0.0;    // max|u| dt / l0
+  Real max_speed = 0.0;        // m/s, moving particles
+  Real max_solid_speed = 0.0;  // m/s, solid particles (0 without solids)
+  Index friction_pairs = 0;    // pairs carrying a normal load
+  Index friction_sliding = 0;  // of those, pairs at the Coulomb limit
+  Real courant = 0.0;          // max|u| dt / l0
   Index collisions = 0;
   Index lost = 0;  // particles removed this step (left the domain)
 };
 
 // Wall time spent in each phase, seconds, accumulated over the run.
 struct PhaseTimes {
-  double neighbors = 0, explicit_forces = 0, collision = 0, density_surface = 0,
+  double friction = 0, neighbors = 0, explicit_forces = 0, collision = 0, density_surface = 0,
          ppe_assemble_solve = 0, corrector = 0, diagnostics = 0;
 };
 
@@ -63,6 +67,8 @@ class Simulation {
 
   // Density of every particle from its material, kg/m^3.
   const std::vector<Real>& density() const { return rho_; }
+  // Accumulated weight above each solid/wall particle (eq. 7), N/m^3, of the last step.
+  const std::vector<Real>& overburden() const { return p_h_; }
 
  private:
   void refresh_material_arrays();
@@ -79,7 +85,10 @@ class Simulation {
   Real time_ = 0.0, dt_ = 0.0;
   long steps_ = 0;
   Index lost_total_ = 0;
-  std::vector<Real> rho_, nu_;
+  std::vector<Real> rho_, nu_, mu_, p_h_;
+  std::vector<Vec<D>> u_prev_, accel_prev_;
+  models::Friction<D> friction_;
+  bool has_solids_ = false;
   std::vector<Real> n_start_;
   std::vector<Vec<D>> acc_, x_old_;
   NeighborSearch<D> search_;

@@ -1,0 +1,34 @@
+# Kim, Yu & Ahn (2018), table 1, case Solid2: a 2D column of solid (granular) particles with
+# friction coefficient 0.4 collapses against the left wall of the same tank as the fluid cases.
+# Column 0.15 m wide x 0.30 m high (30 x 60 particles), tank 1.0 m x 0.6 m.
+name: solid2
+dimension: 2
+particle_spacing: 0.005            # m (l0)
+gravity: [0.0, -9.81]              # m/s^2
+domain:                            # m
+  min: [-0.05, -0.05]
+  max: [1.05, 1.20]
+time:
+  end: 4.0                         # s (the run stops earlier once settled)
+  output_interval: 0.05            # s
+materials:
+  - name: soil
+    kind: solid
+    density: 1000.0                # kg/m^3 (paper)
+    friction_coefficient: 0.4      # - (paper's Solid2)
+  - name: tank
+    kind: wall                     # wall friction: the soil's (no coefficient given)
+geometry:
+  tanks:
+    - material: tank
+      min: [0.0, 0.0]
+      max: [1.0, 0.6]
+      wall_layers: 1
+      dummy_layers: 2
+  blocks:
+    - material: soil
+      min: [0.0, 0.0]
+      max: [0.15, 0.30]
+settle:
+  max_speed: 1.0e-3                # m/s
+  hold: 0.5                        # s

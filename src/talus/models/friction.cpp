@@ -1,0 +1,215 @@
+#include "talus/models/friction.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+#include "talus/core/parallel.hpp"
+
+namespace talus::models {
+
+using config::Kind;
+
+namespace {
+inline bool takes_friction(Kind k) {
+  return k == Kind::Solid || k == Kind::Wall;
+}
+
+// An orthonormal frame: up (against gravity) and D-1 lateral axes.
+template <int D>
+std::array<Vec<D>, D> frame(const Vec<D>& gravity) {
+  std::array<Vec<D>, D> f;
+  const Real g = gravity.norm();
+  f[D - 1] = g > 0 ? Vec<D>(-gravity / g) : Vec<D>::Unit(D - 1);
+  // Gram-Schmidt from the coordinate axes.
+  int k = 0;
+  for (int a = 0; a < D && k < D - 1; ++a) {
+    Vec<D> e = Vec<D>::Unit(a);
+    for (int b = 0; b < k; ++b) e -= e.dot(f[b]) * f[b];
+    e -= e.dot(f[D - 1]) * f[D - 1];
+    if (e.norm() < 0.3) continue;
+    f[k++] = e.normalized();
+  }
+  return f;
+}
+}  // namespace
+
+template <int D>
+void Friction<D>::overburden(const std::vector<Vec<D>>& x, const std::vector<Kind>& kind,
+                             const std::vector<Real>& rho, const Vec<D>& gravity,
+                             const FrictionParams& par, std::vector<Real>& p_h) {
+  const Index n = static_cast<Index>(x.size());
+  p_h.assign(static_cast<size_t>(n), 0.0);
+  const auto f = frame<D>(gravity);
+  const Real g = gravity.norm();
+  const Real l0 = par.l0;
+  std::vector<Index> idx;
+  for (Index i = 0; i < n; ++i)
+    if (takes_friction(kind[i])) idx.push_back(i);
+  if (idx.empty()) return;
+  std::vector<Real> h(static_cast<size_t>(n));
+  for (Index i : idx) h[i] = x[i].dot(f[D - 1]);
+  // Top-down; equal heights (within 1e-6 l0) read before any of them deposits.
+  std::sort(idx.begin(), idx.end(),
+            [&](Index a, Index b) { return h[a] != h[b] ? h[a] > h[b] : a < b; });
+  // Lateral coordinates relative to the first particle, in units of l0: the grid is aligned
+  // with the lattice, so a lattice column maps onto one grid line.
+  const Vec<D> x0 = x[idx.front()];
+  auto lateral = [&](Index i, int a) { return (x[i] - x0).dot(f[a]) / l0; };
+  using Key = long long;
+  auto key = [](long long a, long long b) { return a * 4000037LL + b; };
+  std::unordered_map<Key, Real> grid;  // accumulated weight at lateral grid nodes (or columns)
+  grid.reserve(idx.size());
+  const bool hat = par.options.strip == config::Strip::Hat;
+  const Real a_half = par.options.strip_half_width;
+
+  // read(i): weight above i; deposit(i): add i's weight rho g.
+  auto visit = [&](Index i, bool deposit, Real value) -> Real {
+    Real s[2] = {lateral(i, 0), D == 3 ? lateral(i, 1) : 0.0};
+    Real acc = 0.0;
+    if (hat) {
+      // Cloud-in-cell on nodes spaced l0: linear weights, a partition of unity.
+      const long long b0 = static_cast<long long>(std::floor(s[0]));
+      const long long b1 = D == 3 ? static_cast<long long>(std::floor(s[1])) : 0;
+      const Real t0 = s[0] - b0, t1 = D == 3 ? s[1] - b1 : 0.0;
+      for (int da = 0; da < 2; ++da)
+        for (int db = 0; db < (D == 3 ? 2 : 1); ++db) {
+          Real w = (da ? t0 : 1 - t0);
+          if (D == 3) w *= (db ? t1 : 1 - t1);
+          if (w == 0.0) continue;
+          const Key k = key(b0 + da, b1 + db);
+          if (deposit)
+            grid[k] += w * value;
+          else if (auto it = grid.find(k); it != grid.end())
+            acc += w * it->second;
+        }
+    } else {
+      // Sharp strip |dx| < a l0 (paper): with a < 1 at most the particles of the same lattice
+      // column; binned into columns of width l0, checked exactly for a <= 0.5 + ...: we keep
+      // the column of the particle (rounded lateral coordinate), which is exact on a lattice.
+      const long long b0 = std::llround(s[0]);
+      const long long b1 = D == 3 ? std::llround(s[1]) : 0;
+      const Real d0 = s[0] - b0, d1 = s[1] - b1;
+      if (std::sqrt(d0 * d0 + d1 * d1) >= a_half) return 0.0;
+      const Key k = key(b0, b1);
+      if (deposit)
+        grid[k] += value;
+      else if (auto it = grid.find(k); it != grid.end())
+        acc = it->second;
+    }
+    return acc;
+  };
+  size_t a = 0;
+  while (a < idx.size()) {
+    size_t b = a;
+    while (b < idx.size() && h[idx[a]] - h[idx[b]] < 1e-6 * l0) ++b;
+    for (size_t k = a; k < b; ++k) p_h[idx[k]] = visit(idx[k], false, 0.0);
+    for (size_t k = a; k < b; ++k)
+      if (kind[idx[k]] == Kind::Solid) visit(idx[k], true, rho[idx[k]] * g);
+    a = b;
+  }
+}
+
+template <int D>
+FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind>& kind,
+                                  const std::vector<Real>& rho, const std::vector<Real>& mu,
+                                  const std::vector<Real>& p_h, const std::vector<Vec<D>>* acc,
+                                  const Vec<D>& gravity, const FrictionParams& par, Real dt,
+                                  std::vector<Vec<D>>& x, std::vector<Vec<D>>& u) {
+  FrictionReport rep;
+  const Index n = static_cast<Index>(x.size());
+  const Real g = gravity.norm();
+  const Vec<D> up = g > 0 ? Vec<D>(-gravity / g) : Vec<D>::Unit(D - 1);
+  const Real flat = 1e-6;  // |sin(theta)| below this: a horizontal pair, carries no weight
+
+  // S_i: sum of sin^2(theta) over the solid/wall neighbours below solid particle i.
+  support_.assign(static_cast<size_t>(n), 0.0);
+  par::for_each(n, [&](Index i) {
+    if (kind[i] != Kind::Solid) return;
+    Real s = 0.0;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.index[k];
+      if (!takes_friction(kind[j])) continue;
+      const Vec<D> r = x[j] - x[i];
+      const Real sn = r.dot(up) / std::sqrt(nl.r2[k]);
+      if (sn < -flat) s += sn * sn;  // j below i
+    }
+    support_[i] = s;
+  });
+
+  pairs_.clear();
+  for (Index i = 0; i < n; ++i) {
+    if (!takes_friction(kind[i])) continue;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      const Index j = nl.index[k];
+      if (j <= i || !takes_friction(kind[j])) continue;
+      if (kind[i] != Kind::Solid && kind[j] != Kind::Solid) continue;
+      const Real r = std::sqrt(nl.r2[k]);
+      const Vec<D> nij = (x[j] - x[i]) / r;
+      const Real sn = nij.dot(up);
+      Real load = 0.0;
+      if (std::abs(sn) > flat) {
+        const Index upper = sn > 0 ? j : i;  // the particle carried by this pair
+        const Real s = support_[upper];
+        if (kind[upper] == Kind::Solid && s > 0) load = 0.5 * (p_h[i] + p_h[j]) * std::abs(sn) / s;
+      }
+      if (par.options.inertia && acc) {
+        const Real press = -(rho[j] * (*acc)[j].dot(nij) - rho[i] * (*acc)[i].dot(nij));
+        load += std::max<Real>(0.0, press);
+      }
+      if (load <= 0.0) continue;
+      const Real mu_ij = 0.5 * (mu[i] + mu[j]);
+      if (mu_ij <= 0.0) continue;
+      Pair p;
+      p.i = i;
+      p.j = j;
+      p.jmax = mu_ij * load * dt;
+      p.inv_mi = kind[i] == Kind::Solid ? 1.0 / rho[i] : 0.0;
+      p.inv_mj = kind[j] == Kind::Solid ? 1.0 / rho[j] : 0.0;
+      p.n = nij;
+      p.J = Vec<D>::Zero();
+      pairs_.push_back(p);
+    }
+  }
+  rep.pairs = static_cast<Index>(pairs_.size());
+  if (pairs_.empty()) return rep;
+
+  // Velocities the friction acts on: u* (optionally less this step's gravity increment).
+  const bool no_g = par.options.stage == config::FrictionStage::PredictedWithoutGravity;
+  std::vector<Vec<D>> v(u);
+  if (no_g)
+    for (Index i = 0; i < n; ++i)
+      if (kind[i] == Kind::Solid) v[i] -= dt * gravity;
+  const std::vector<Vec<D>> v0 = v;
+
+  for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
+    for (auto& p : pairs_) {
+      const Vec<D> rel = v[p.j] - v[p.i];
+      const Vec<D> vt = rel - rel.dot(p.n) * p.n;  // relative tangential velocity of j wrt i
+      const Real m = p.inv_mi + p.inv_mj;
+      // Impulse on i that would stop the sliding: i speeds up along vt, j slows down.
+      Vec<D> jn = p.J + vt / m;
+      const Real len = jn.norm();
+      if (len > p.jmax) jn *= p.jmax / len;
+      const Vec<D> dj = jn - p.J;
+      p.J = jn;
+      v[p.i] += p.inv_mi * dj;
+      v[p.j] -= p.inv_mj * dj;
+    }
+  }
+  for (const auto& p : pairs_)
+    if (p.J.norm() >= p.jmax * (1 - 1e-9)) ++rep.limited;
+  for (Index i = 0; i < n; ++i) {
+    if (kind[i] != Kind::Solid) continue;
+    const Vec<D> du = v[i] - v0[i];
+    u[i] += du;
+    x[i] += dt * du;
+  }
+  return rep;
+}
+
+template class Friction<2>;
+template class Friction<3>;
+
+}  // namespace talus::models

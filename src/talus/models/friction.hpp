@@ -1,0 +1,77 @@
+#pragma once
+// Friction between solid (granular) particles, Kim, Yu & Ahn (2018) eqs. 6-10, method.md 7.
+//
+//   F_f,i = sum_j mu_ij N_ij t_ij,   mu_ij = (mu_i + mu_j)/2   (wall: the wall's coefficient)
+//   N_ij  = N_weight,ij (+ N_inertia,ij when enabled)
+//   N_weight,ij = p_s,ij sin(theta_ij) / S_ij,  p_s,ij = (p_h,i + p_h,j)/2      (eqs. 8-9)
+//   p_h,i = sum over solids j above i (against gravity) within the strip of rho_j |g|   (eq. 7)
+//   N_inertia,ij = max(0, -(rho_j a_j - rho_i a_i) . n_ij)                        (eq. 6)
+//
+// S_ij normalises the sum over neighbours (method 10.2): the sum of sin^2(theta) over the pairs
+// that carry the upper particle of the pair (its neighbours below it). With it, a block on a
+// floor tilted by beta starts to slide at tan(beta) = mu (the pair loads of a particle add up to
+// its weight, and the horizontal share of each pair is sin(theta)).
+//
+// Static limit: the friction acts as velocity-level pair impulses J_ij (momentum per volume)
+// along the relative tangential velocity, found by projected Gauss-Seidel sweeps: each sweep
+// adds the impulse that stops the pair's relative tangential sliding, and the accumulated
+// impulse is clamped once to |J_ij| <= mu_ij N_ij dt, so friction may stop sliding but never
+// reverses it.
+#include <vector>
+
+#include "talus/config/case.hpp"
+#include "talus/neighbors/neighbor_list.hpp"
+
+namespace talus::models {
+
+struct FrictionParams {
+  config::Friction options;
+  Real l0 = 0.0;  // m
+  Real re = 0.0;  // m
+};
+
+struct FrictionReport {
+  Index pairs = 0;    // pairs with a normal load
+  Index limited = 0;  // pairs at the Coulomb limit (sliding)
+};
+
+template <int D>
+class Friction {
+ public:
+  static constexpr const char* name = "friction (Kim, Yu & Ahn 2018)";
+
+  // p_h of every solid and wall particle (N/m^3: rho g times the number of solids above it in
+  // the strip), O(N log N): particles are sorted by height and swept top-down over a lateral
+  // grid of spacing l0 (hat strip) or binned into columns (sharp strip).
+  static void overburden(const std::vector<Vec<D>>& x, const std::vector<config::Kind>& kind,
+                         const std::vector<Real>& rho, const Vec<D>& gravity,
+                         const FrictionParams& par, std::vector<Real>& p_h);
+
+  // Applies the friction impulses of one step to u (and moves x by dt du). mu: friction
+  // coefficient per particle (solids: their own; walls: the wall friction). acc: acceleration of
+  // the previous step (used only with the inertia part).
+  FrictionReport apply(const NeighborList& nl, const std::vector<config::Kind>& kind,
+                       const std::vector<Real>& rho, const std::vector<Real>& mu,
+                       const std::vector<Real>& p_h, const std::vector<Vec<D>>* acc,
+                       const Vec<D>& gravity, const FrictionParams& par, Real dt,
+                       std::vector<Vec<D>>& x, std::vector<Vec<D>>& u);
+
+ private:
+  struct Pair {
+    Index i, j;
+    Real jmax;  // |J| cap, mu N dt
+    Real inv_mi, inv_mj;
+    Vec<D> n;  // unit, i -> j
+    Vec<D> J;  // accumulated impulse on i (j gets -J)
+  };
+  std::vector<Pair> pairs_;
+  std::vector<Real> support_;  // S_i
+};
+
+// sin(theta_ij): |r_ij . up| / |r_ij|, the angle of the line i-j from the horizontal.
+template <int D>
+inline Real sin_from_horizontal(const Vec<D>& r, const Vec<D>& up) {
+  return std::abs(r.dot(up)) / r.norm();
+}
+
+}  // namespace talus::models
