@@ -81,3 +81,18 @@ if(TALUS_BENCH AND NOT TALUS_SANITIZE)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# libFuzzer target of the case reader (`make fuzz`, clang only; not part of `make test`).
+option(TALUS_FUZZ "Build the libFuzzer target fuzz/case_reader_fuzz.cpp (needs clang++)" OFF)
+if(TALUS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TALUS_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  target_compile_options(talus_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                               -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(talus_flags INTERFACE -fsanitize=address,undefined)
+  add_executable(case_reader_fuzz fuzz/case_reader_fuzz.cpp)
+  target_link_libraries(case_reader_fuzz PRIVATE talus_io)
+  target_compile_options(case_reader_fuzz PRIVATE -fsanitize=fuzzer)
+  target_link_options(case_reader_fuzz PRIVATE -fsanitize=fuzzer)
+endif()

@@ -6,7 +6,7 @@ ASAN    ?= build-asan
 PYTHON  ?= /usr/bin/python3
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build asan test test-fast demo validate bench format format-check clean
+.PHONY: all deps build asan test test-fast demo validate bench format format-check clean fuzz
 
 all: build
 
@@ -44,6 +44,22 @@ validate: build
 
 bench: build
 	scripts/bench.sh $(BUILD) docs/performance.md
+
+# Fuzzes the case reader (fuzz/case_reader_fuzz.cpp) with libFuzzer + ASan + UBSan for
+# FUZZ_SECONDS (default 600) in build-fuzz/, on a corpus seeded from cases/ and tests/cli/bad-cases/.
+# Crashing inputs land in build-fuzz/crashes/; copy each into tests/cli/bad-cases/ once fixed.
+fuzz:
+	@scripts/install-deps fuzz
+	cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DTALUS_FUZZ=ON -DTALUS_BENCH=OFF
+	ninja -C build-fuzz -j $(JOBS) case_reader_fuzz
+	mkdir -p build-fuzz/corpus build-fuzz/seed build-fuzz/crashes
+	for f in $$(find cases tests/cli/bad-cases fuzz/seeds -type f \( -name '*.yaml' -o -name '*.seed' \) \
+	    2>/dev/null); do cp "$$f" "build-fuzz/seed/$$(echo "$$f" | tr / _)"; done
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  build-fuzz/case_reader_fuzz -max_total_time=$(or $(FUZZ_SECONDS),600) -timeout=10 \
+	  -rss_limit_mb=2048 -max_len=8192 -dict=fuzz/case_reader.dict -print_final_stats=1 \
+	  -artifact_prefix=build-fuzz/crashes/ build-fuzz/corpus build-fuzz/seed
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

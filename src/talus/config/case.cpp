@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string_view>
 
 namespace talus::config {
@@ -87,6 +89,18 @@ const char* to_string(FrictionStage v) {
       return "predicted";
     case FrictionStage::PredictedWithoutGravity:
       return "predicted-without-gravity";
+    case FrictionStage::Corrected:
+      return "corrected";
+  }
+  return "?";
+}
+
+const char* to_string(PairLoad v) {
+  switch (v) {
+    case PairLoad::Average:
+      return "average";
+    case PairLoad::Upper:
+      return "upper";
   }
   return "?";
 }
@@ -131,6 +145,18 @@ std::string vec(const std::array<double, 3>& v, int d) {
     s += num(v[static_cast<std::size_t>(k)]);
   }
   return s + "]";
+}
+
+// A computed value as a message shows it: rounded to 12 significant digits, so that
+// 0.4 + 3 * 0.01 reads 0.43 and not 0.43000000000000005.
+std::array<double, 3> tidy(std::array<double, 3> v) {
+  for (double& x : v) {
+    if (!std::isfinite(x)) continue;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.12g", x);
+    x = std::strtod(buf, nullptr);
+  }
+  return v;
 }
 
 std::string box(const std::array<double, 3>& lo, const std::array<double, 3>& hi, int d) {
@@ -410,7 +436,7 @@ void check_geometry(const Case& c, bool dim_ok, bool domain_ok, Checks& ck) {
       std::vector<std::string> inputs = domain_inputs;
       inputs.insert(inputs.end(),
                     {p + ".min", p + ".max", p + ".wall_layers", p + ".dummy_layers", "gravity"});
-      ck.add(p, "outer boundary " + box(lo, hi, d),
+      ck.add(p, "outer boundary " + box(tidy(lo), tidy(hi), d),
              "a tank whose walls (" + std::to_string(layers) +
                  " layers of particle_spacing outside min and max, the open top excepted) are "
                  "inside the domain (" +

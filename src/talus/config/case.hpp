@@ -52,14 +52,18 @@ enum class Preconditioner { Jacobi, IncompleteCholesky };
 
 // Friction of solid particles (method.md 7; docs/solid-model.md has the measured effect of each).
 enum class Strip { Sharp, Hat };         // overburden strip: |dx| < a l0, or a hat of half-width l0
-enum class FrictionStage { Predicted, PredictedWithoutGravity };
+enum class FrictionStage { Predicted, PredictedWithoutGravity, Corrected };
+// Normal load of a pair from the overburden: the paper's average of the two particles' p_h
+// (eq. 8), or the load the pair's upper particle carries (its p_h plus its own weight).
+enum class PairLoad { Average, Upper };
 
 struct Friction {
   Strip strip = Strip::Hat;
   double strip_half_width = 0.65;        // -, a (times l0) of the sharp strip (paper: 0.65)
   bool inertia = false;                  // include the relative-inertia load of eq. 6
-  FrictionStage stage = FrictionStage::Predicted;  // on u*, or on u* less this step's gravity
+  FrictionStage stage = FrictionStage::Predicted;  // on u*, on u* less gravity, or on u^{n+1}
   int iterations = 20;                   // projected Gauss-Seidel sweeps per step
+  PairLoad pair_load = PairLoad::Upper;
   bool operator==(const Friction&) const = default;
 };
 
@@ -136,6 +140,7 @@ const char* to_string(CompressibilityRhs v);
 const char* to_string(Preconditioner v);
 const char* to_string(Strip v);
 const char* to_string(FrictionStage v);
+const char* to_string(PairLoad v);
 
 int material_index(const Case& c, const std::string& name);  // -1 when absent
 

@@ -71,7 +71,13 @@ struct Words<config::Strip> {
 template <>
 struct Words<config::FrictionStage> {
   static constexpr std::array values{config::FrictionStage::Predicted,
-                                     config::FrictionStage::PredictedWithoutGravity};
+                                     config::FrictionStage::PredictedWithoutGravity,
+                                     config::FrictionStage::Corrected};
+};
+
+template <>
+struct Words<config::PairLoad> {
+  static constexpr std::array values{config::PairLoad::Upper, config::PairLoad::Average};
 };
 
 template <class E>
@@ -796,6 +802,7 @@ Case read_document(Context& cx, const YAML::Node& root, const std::string& text,
     f.optional("inertia", fr.inertia);
     f.optional("stage", fr.stage);
     f.optional("iterations", fr.iterations);
+    f.optional("pair_load", fr.pair_load);
   }
   {
     // Present = enabled, also when left empty (`settle:` with nothing: the defaults).
@@ -934,6 +941,19 @@ int second_document_line(const std::string& text) {
   return 0;
 }
 
+// A note for a syntax error at a line indented with a tab (YAML allows only spaces there).
+std::string tab_note(const std::string& text, int line) {
+  std::istringstream in(text);
+  std::string s;
+  for (int n = 1; std::getline(in, s); ++n) {
+    if (n < line) continue;
+    const auto b = s.find_first_not_of(" \t");
+    if (s.find('\t') < b) return " (the line is indented with a tab; YAML allows only spaces)";
+    break;
+  }
+  return {};
+}
+
 Case parse(const std::string& text, const std::string& file,
            const std::vector<std::string>& overrides) {
   Context cx(file);
@@ -943,8 +963,9 @@ Case parse(const std::string& text, const std::string& file,
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
+    const int line = std::max(e.mark.line + 1, 1);
     throw CaseError(std::vector<std::string>{
-        fmt::format("{}:{}: YAML syntax error: {}", file, std::max(e.mark.line + 1, 1), e.msg)});
+        fmt::format("{}:{}: YAML syntax error: {}{}", file, line, e.msg, tab_note(text, line))});
   }
   if (const int line = second_document_line(text); line > 0) {
     cx.error_text(Where{0, line},
@@ -1106,6 +1127,7 @@ std::string resolved_yaml(const config::Case& c) {
   line(4, "inertia", text(fr.inertia));
   line(4, "stage", text(fr.stage));
   line(4, "iterations", text(fr.iterations));
+  line(4, "pair_load", text(fr.pair_load));
   if (c.settle.enabled) {
     line(0, "settle", "");
     line(2, "max_speed", text(c.settle.max_speed));

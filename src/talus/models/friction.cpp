@@ -152,7 +152,12 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
       if (std::abs(sn) > flat) {
         const Index upper = sn > 0 ? j : i;  // the particle carried by this pair
         const Real s = support_[upper];
-        if (kind[upper] == Kind::Solid && s > 0) load = 0.5 * (p_h[i] + p_h[j]) * std::abs(sn) / s;
+        if (kind[upper] == Kind::Solid && s > 0) {
+          const Real carried = par.options.pair_load == config::PairLoad::Upper
+                                   ? p_h[upper] + rho[upper] * g
+                                   : 0.5 * (p_h[i] + p_h[j]);
+          load = carried * std::abs(sn) / s;
+        }
       }
       if (par.options.inertia && acc) {
         const Real press = -(rho[j] * (*acc)[j].dot(nij) - rho[i] * (*acc)[i].dot(nij));
@@ -184,6 +189,7 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   const std::vector<Vec<D>> v0 = v;
 
   for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
+    Real change = 0.0;  // largest velocity change of this sweep, m/s
     for (auto& p : pairs_) {
       const Vec<D> rel = v[p.j] - v[p.i];
       const Vec<D> vt = rel - rel.dot(p.n) * p.n;  // relative tangential velocity of j wrt i
@@ -196,7 +202,9 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
       p.J = jn;
       v[p.i] += p.inv_mi * dj;
       v[p.j] -= p.inv_mj * dj;
+      change = std::max(change, dj.norm() * m);
     }
+    if (change < 1e-9) break;  // converged: below 1 nm/s
   }
   for (const auto& p : pairs_)
     if (p.J.norm() >= p.jmax * (1 - 1e-9)) ++rep.limited;

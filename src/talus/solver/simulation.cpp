@@ -84,6 +84,19 @@ Real Simulation<D>::choose_dt(Real max_speed) const {
 }
 
 template <int D>
+void Simulation<D>::apply_friction(StepReport& rep, Real dt) {
+  const auto t0 = Clock::now();
+  const models::FrictionParams fp{case_cfg_.numerics.friction, case_cfg_.l0, re_};
+  models::Friction<D>::overburden(ps_.x, ps_.kind, rho_, gravity_, fp, p_h_);
+  const auto fr = friction_.apply(nl_, ps_.kind, rho_, mu_, p_h_,
+                                  accel_prev_.empty() ? nullptr : &accel_prev_, gravity_, fp, dt,
+                                  ps_.x, ps_.u);
+  rep.friction_pairs = fr.pairs;
+  rep.friction_sliding = fr.limited;
+  times_.friction += since(t0);
+}
+
+template <int D>
 StepReport Simulation<D>::advance(Real until) {
   const auto& num = case_cfg_.numerics;
   const Index n = ps_.size();
@@ -133,17 +146,8 @@ StepReport Simulation<D>::advance(Real until) {
   times_.collision += since(t0);
 
   // Friction of solid particles (method 7), on u* before the pressure solve.
-  if (has_solids_) {
-    t0 = Clock::now();
-    const models::FrictionParams fp{num.friction, case_cfg_.l0, re_};
-    models::Friction<D>::overburden(ps_.x, ps_.kind, rho_, gravity_, fp, p_h_);
-    const auto fr = friction_.apply(nl_, ps_.kind, rho_, mu_, p_h_,
-                                    accel_prev_.empty() ? nullptr : &accel_prev_, gravity_, fp, dt,
-                                    ps_.x, ps_.u);
-    rep.friction_pairs = fr.pairs;
-    rep.friction_sliding = fr.limited;
-    times_.friction += since(t0);
-  }
+  const bool friction_after = num.friction.stage == config::FrictionStage::Corrected;
+  if (has_solids_ && !friction_after) apply_friction(rep, dt);
 
   // 5. Number density at x*, free surface.
   t0 = Clock::now();
@@ -192,6 +196,8 @@ StepReport Simulation<D>::advance(Real until) {
     ps_.x[i] += dt * du;
   });
   times_.corrector += since(t0);
+  // ... or on u^{n+1}, after the pressure has resolved the normal motion.
+  if (has_solids_ && friction_after) apply_friction(rep, dt);
 
   // Diagnostics, lost particles, next dt.
   t0 = Clock::now();

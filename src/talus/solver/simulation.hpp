@@ -72,6 +72,7 @@ class Simulation {
 
  private:
   void refresh_material_arrays();
+  void apply_friction(StepReport& rep, Real dt);
   Real choose_dt(Real max_speed) const;
   ops::Support<D> support(const NeighborList& nl) const {
     return ops::Support<D>{ps_.x, nl, re_ * re_, derived_.ref.n0, derived_.ref.lambda};

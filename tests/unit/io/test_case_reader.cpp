@@ -120,6 +120,9 @@ TEST(CaseReader, ReadsTheSchemaExample) {
   EXPECT_EQ(c.blocks[1].material, "sand");
   EXPECT_DOUBLE_EQ(c.blocks[0].max[1], 0.30);
   EXPECT_EQ(c.numerics, talus::config::Numerics{});  // every numerics key defaulted
+  EXPECT_TRUE(c.materials[1].friction_given);
+  EXPECT_FALSE(c.materials[2].friction_given);   // the wall takes the solid's coefficient
+  EXPECT_EQ(c.settle, talus::config::Settle{});  // off
 }
 
 TEST(CaseReader, NameDefaultsToFileStem) {
@@ -574,7 +577,8 @@ TEST(CaseReader, NoHintForAWordThatIsNotATypo) {
   EXPECT_FALSE(any_contains(m, "did you mean")) << all(m);
   EXPECT_ERROR(m,
                "a: found 'a' (unknown key), expected a key of the case (name, dimension, "
-               "particle_spacing, gravity, domain, time, materials, geometry, numerics)");
+               "particle_spacing, gravity, domain, time, materials, geometry, numerics, "
+               "settle)");
 }
 
 TEST(CaseReader, MissingFileIsACaseError) {
@@ -714,16 +718,232 @@ geometry:
 
 TEST(CaseReader, ResolvedYamlFillsEveryDefault) {
   const std::string y = resolved_yaml(parse_case_string(kValid, "case.yaml"));
-  for (const std::string line :
-       {"name: fluid2\n", "gravity: [0, -9.81]\n", "    density: 1000\n", "      wall_layers: 1\n",
-        "      dummy_layers: 2\n", "  influence_radius: 2.1\n", "  source_term: mixed\n",
-        "  source_density: step-start\n", "  compressibility: 1e-09\n",
-        "  compressibility_rhs: previous-pressure\n", "  pressure_gradient: corrected\n",
-        "  courant: 0.2\n", "  ppe_max_iterations: 2000\n", "    friction_coefficient: 0\n"}) {
+  for (const std::string line : {"name: fluid2\n",
+                                 "gravity: [0, -9.81]\n",
+                                 "    density: 1000\n",
+                                 "      wall_layers: 1\n",
+                                 "      dummy_layers: 2\n",
+                                 "  influence_radius: 2.1\n",
+                                 "  source_term: mixed\n",
+                                 "  source_density: step-start\n",
+                                 "  compressibility: 1e-09\n",
+                                 "  compressibility_rhs: previous-pressure\n",
+                                 "  pressure_gradient: corrected\n",
+                                 "  courant: 0.2\n",
+                                 "  ppe_max_iterations: 2000\n",
+                                 "    friction_coefficient: 0.4\n",
+                                 "  friction:\n",
+                                 "    strip: hat\n",
+                                 "    strip_half_width: 0.65\n",
+                                 "    inertia: false\n",
+                                 "    stage: predicted\n",
+                                 "    iterations: 20\n",
+                                 "    pair_load: upper\n"}) {
     EXPECT_NE(y.find(line), std::string::npos) << "missing '" << line << "' in\n" << y;
   }
   EXPECT_EQ(y.find("dt_fixed"), std::string::npos) << y;  // unset optional, no default
   EXPECT_EQ(y.find("max_steps"), std::string::npos) << y;
+  // A wall without a friction key uses the solid's coefficient: no default to write.
+  EXPECT_NE(y.find("  - name: tank\n    kind: wall\n    density: 1000\ngeometry:\n"),
+            std::string::npos)
+      << y;
+  EXPECT_EQ(y.find("settle"), std::string::npos) << y;  // absent = off
+}
+
+// ---------------------------------------------------------------------------------------------
+// numerics.friction, settle and the wall friction.
+
+TEST(CaseReader, ReadsEveryFrictionKey) {
+  const Case c = parse_case_string(kValid + R"(numerics:
+  friction:
+    strip: sharp
+    strip_half_width: 0.5
+    inertia: true
+    stage: predicted-without-gravity
+    iterations: 7
+    pair_load: average
+)",
+                                   "case.yaml");
+  using namespace talus::config;
+  EXPECT_EQ(c.numerics.friction.strip, Strip::Sharp);
+  EXPECT_DOUBLE_EQ(c.numerics.friction.strip_half_width, 0.5);
+  EXPECT_TRUE(c.numerics.friction.inertia);
+  EXPECT_EQ(c.numerics.friction.stage, FrictionStage::PredictedWithoutGravity);
+  EXPECT_EQ(c.numerics.friction.iterations, 7);
+  EXPECT_EQ(c.numerics.friction.pair_load, PairLoad::Average);
+  // Everything else in numerics keeps its default.
+  Numerics expected;
+  expected.friction = c.numerics.friction;
+  EXPECT_EQ(c.numerics, expected);
+}
+
+TEST(CaseReader, FrictionWordsListTheValidOnes) {
+  auto m = errors(kValid + "numerics:\n  friction:\n    strip: hatt\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_EQ(m[0],
+            "case.yaml:36: numerics.friction.strip: found 'hatt', expected one of hat, sharp; "
+            "did you mean 'hat'?");
+  m = errors(kValid + "numerics:\n  friction:\n    stage: corrector\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m,
+               "case.yaml:36: numerics.friction.stage: found 'corrector', expected one of "
+               "predicted, predicted-without-gravity");
+  m = errors(kValid + "numerics:\n  friction:\n    pair_load: lower\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m, "numerics.friction.pair_load: found 'lower', expected one of upper, average");
+  m = errors(kValid + "numerics:\n  friction:\n    inertia: yes\n");
+  EXPECT_ERROR(m, "numerics.friction.inertia: found 'yes', expected true or false");
+  m = errors(kValid + "numerics:\n  friction: hat\n");
+  EXPECT_ERROR(m, "case.yaml:35: numerics.friction: found 'hat', expected a map");
+}
+
+TEST(CaseReader, UnknownFrictionAndSettleKeysAreReported) {
+  auto m = errors(kValid + "numerics:\n  friction:\n    iteration: 5\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_EQ(m[0],
+            "case.yaml:36: numerics.friction.iteration: found 'iteration' (unknown key), "
+            "expected a key of numerics.friction; did you mean 'iterations'?");
+  m = errors(kValid + "settle:\n  speed_limit: 1e-3\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_EQ(m[0],
+            "case.yaml:35: settle.speed_limit: found 'speed_limit' (unknown key), expected a "
+            "key of settle (max_speed, hold)");
+  m = errors(kValid + "setle:\n  hold: 0.2\n");
+  EXPECT_ERROR(m,
+               "setle: found 'setle' (unknown key), expected a key of the case; did you mean "
+               "'settle'?");
+}
+
+TEST(CaseReader, FrictionRangesAreChecked) {
+  auto m = errors(kValid + "numerics:\n  friction:\n    strip_half_width: 0\n    iterations: 0\n");
+  ASSERT_EQ(m.size(), 2u) << all(m);
+  EXPECT_ERROR(m,
+               "case.yaml:36: numerics.friction.strip_half_width: found '0', expected a number "
+               "in (0, 2] (times l0)");
+  EXPECT_ERROR(m,
+               "case.yaml:37: numerics.friction.iterations: found '0', expected an integer in "
+               "[1, 1000]");
+  m = errors(kValid + "numerics:\n  friction:\n    strip_half_width: 2.5\n    iterations: 1001\n");
+  ASSERT_EQ(m.size(), 2u) << all(m);
+  EXPECT_ERROR(m, "numerics.friction.strip_half_width: found '2.5', expected a number in (0, 2]");
+  EXPECT_ERROR(m, "numerics.friction.iterations: found '1001', expected an integer in [1, 1000]");
+  m = errors(kValid + "numerics:\n  friction:\n    strip_half_width: -0.1\n    iterations: 2.5\n");
+  ASSERT_EQ(m.size(), 2u) << all(m);
+  EXPECT_ERROR(m, "numerics.friction.strip_half_width: found '-0.1', expected a number in (0, 2]");
+  EXPECT_ERROR(m, "numerics.friction.iterations: found '2.5', expected an integer");
+  // The bounds themselves are allowed.
+  EXPECT_TRUE(
+      errors(kValid + "numerics:\n  friction:\n    strip_half_width: 2\n    iterations: 1\n")
+          .empty());
+  EXPECT_TRUE(errors(kValid + "numerics:\n  friction:\n    iterations: 1000\n").empty());
+}
+
+TEST(CaseReader, SettleIsOnWhenPresentAndTakesItsDefaults) {
+  Case c = parse_case_string(kValid, "case.yaml");
+  EXPECT_FALSE(c.settle.enabled);
+  for (const std::string section : {"settle:\n", "settle: {}\n"}) {
+    c = parse_case_string(kValid + section, "case.yaml");
+    EXPECT_TRUE(c.settle.enabled) << section;
+    EXPECT_DOUBLE_EQ(c.settle.max_speed, 1e-3) << section;
+    EXPECT_DOUBLE_EQ(c.settle.hold, 0.5) << section;
+  }
+  c = parse_case_string(kValid + "settle:\n  max_speed: 2e-4\n  hold: 2.0\n", "case.yaml");
+  EXPECT_TRUE(c.settle.enabled);
+  EXPECT_DOUBLE_EQ(c.settle.max_speed, 2e-4);
+  EXPECT_DOUBLE_EQ(c.settle.hold, 2.0);  // = time.end: allowed
+  c = parse_case_string(kValid, "case.yaml", {"settle.max_speed=5e-3"});
+  EXPECT_TRUE(c.settle.enabled);
+  EXPECT_DOUBLE_EQ(c.settle.max_speed, 5e-3);
+}
+
+TEST(CaseReader, SettleRangesAreChecked) {
+  auto m = errors(kValid + "settle:\n  max_speed: 0\n  hold: 0\n");
+  ASSERT_EQ(m.size(), 2u) << all(m);
+  EXPECT_ERROR(m, "case.yaml:35: settle.max_speed: found '0', expected a number > 0 (m/s)");
+  EXPECT_ERROR(m, "case.yaml:36: settle.hold: found '0', expected a number > 0 (s)");
+  m = errors(kValid + "settle:\n  max_speed: -1e-3\n  hold: 2.5\n");
+  ASSERT_EQ(m.size(), 2u) << all(m);
+  EXPECT_ERROR(m, "settle.max_speed: found '-0.001', expected a number > 0 (m/s)");
+  EXPECT_ERROR(m, "case.yaml:36: settle.hold: found '2.5', expected a number <= time.end (2 s)");
+  // The default hold is checked against a short run only when settle is on ...
+  const std::string short_run =
+      edit("end: 2.0\n  output_interval: 0.02", "end: 0.3\n  output_interval: 0.02");
+  EXPECT_TRUE(errors(short_run).empty());
+  m = errors(short_run + "settle: {max_speed: 1e-3}\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m, "case.yaml:34: settle.hold: found '0.5', expected a number <= time.end (0.3 s)");
+  // ... and a settle that is not a map is one error, without follow-ons.
+  m = errors(short_run + "settle: 5\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m, "case.yaml:34: settle: found '5', expected a map");
+  // An unreadable time.end does not make the hold "too long".
+  m = errors(edit("end: 2.0", "end: soon") + "settle: {hold: 1.5}\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m, "time.end: found 'soon'");
+}
+
+TEST(CaseReader, WallFrictionGivenRoundTrips) {
+  // Not given: the wall uses the solid's coefficient, and the resolved case says nothing.
+  const Case none = parse_case_string(kValid, "case.yaml");
+  EXPECT_FALSE(none.materials[2].friction_given);
+  EXPECT_EQ(round_trip(none), none);
+  EXPECT_FALSE(round_trip(none).materials[2].friction_given);
+
+  // Given, even as 0 (a frictionless wall) or as an angle: written, and read back as given.
+  for (const std::string key :
+       {"friction_coefficient: 0", "friction_coefficient: 0.25", "friction_angle_deg: 12.5"}) {
+    const Case c = parse_case_string(edit("    kind: wall\n", "    kind: wall\n    " + key + "\n"),
+                                     "case.yaml");
+    EXPECT_TRUE(c.materials[2].friction_given) << key;
+    const std::string y = resolved_yaml(c);
+    EXPECT_NE(y.find("    kind: wall\n    density: 1000\n    friction_coefficient: "),
+              std::string::npos)
+        << y;
+    const Case back = round_trip(c);
+    EXPECT_EQ(back, c) << y;
+    EXPECT_TRUE(back.materials[2].friction_given) << y;
+    EXPECT_DOUBLE_EQ(back.materials[2].friction_coefficient, c.materials[2].friction_coefficient);
+  }
+  // A fluid never has one.
+  EXPECT_FALSE(none.materials[0].friction_given);
+}
+
+TEST(CaseReader, FrictionAndSettleRoundTrip) {
+  const Case c = parse_case_string(kValid + R"(numerics:
+  friction:
+    strip: sharp
+    strip_half_width: 0.3333333333333333
+    inertia: true
+    stage: predicted-without-gravity
+    iterations: 999
+    pair_load: average
+settle:
+  max_speed: 1.2345678901234e-4
+  hold: 0.7
+)",
+                                   "case.yaml");
+  EXPECT_EQ(round_trip(c), c) << resolved_yaml(c);
+  // An empty settle section round-trips as on, with its defaults written out.
+  const Case s = parse_case_string(kValid + "settle:\n", "case.yaml");
+  const std::string y = resolved_yaml(s);
+  EXPECT_NE(y.find("settle:\n  max_speed: 0.001\n  hold: 0.5\n"), std::string::npos) << y;
+  EXPECT_EQ(round_trip(s), s) << y;
+}
+
+TEST(CaseReader, FrictionAndSettleOverrides) {
+  const Case c = parse_case_string(
+      kValid, "case.yaml",
+      {"numerics.friction.strip=sharp", "numerics.friction.iterations=3", "settle.hold=1"});
+  EXPECT_EQ(c.numerics.friction.strip, talus::config::Strip::Sharp);
+  EXPECT_EQ(c.numerics.friction.iterations, 3);
+  EXPECT_TRUE(c.settle.enabled);
+  EXPECT_DOUBLE_EQ(c.settle.hold, 1.0);
+  const auto m = errors(kValid, {"numerics.friction.stage=gravity", "settle.hold=3"});
+  ASSERT_EQ(m.size(), 2u) << all(m);
+  EXPECT_ERROR(m,
+               "--set:1: numerics.friction.stage: found 'gravity', expected one of predicted, "
+               "predicted-without-gravity");
+  EXPECT_ERROR(m, "--set:2: settle.hold: found '3', expected a number <= time.end (2 s)");
 }
 
 // docs/case-format.md is kept in step with the reader: its complete example reads without
@@ -749,7 +969,9 @@ TEST(CaseReader, DocsExampleReads) {
 
 TEST(CaseReader, DocsDescribeEveryKey) {
   const std::string doc = read_docs();
-  Case c = parse_case_string(kValid, "case.yaml", {"time.max_steps=3", "numerics.dt_fixed=1e-4"});
+  Case c = parse_case_string(kValid, "case.yaml",
+                             {"time.max_steps=3", "numerics.dt_fixed=1e-4", "settle.hold=0.5",
+                              "materials.tank.friction_coefficient=0.1"});
   std::istringstream y(resolved_yaml(c));
   std::vector<std::string> keys = {"dynamic_viscosity", "friction_angle_deg"};
   std::string line;

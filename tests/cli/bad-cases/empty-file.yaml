@@ -1,0 +1,1 @@
+# Bad case: a file with nothing but a comment.

@@ -1,0 +1,134 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../lattice.hpp"
+#include "talus/models/friction.hpp"
+
+using namespace talus;
+using config::Kind;
+
+namespace {
+// A resting 2D lattice column of `w` x `h` solid particles on one row of wall particles.
+struct Column {
+  Real l0 = 0.01;
+  std::vector<Vec<2>> x;
+  std::vector<Kind> kind;
+  std::vector<Real> rho;
+  Column(int w, int h) {
+    for (int i = 0; i < w; ++i) {
+      x.push_back(Vec<2>((i + 0.5) * l0, -0.5 * l0));
+      kind.push_back(Kind::Wall);
+    }
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        x.push_back(Vec<2>((i + 0.5) * l0, (j + 0.5) * l0));
+        kind.push_back(Kind::Solid);
+      }
+    rho.assign(x.size(), 1500.0);
+  }
+};
+models::FrictionParams params(config::Strip strip) {
+  models::FrictionParams p;
+  p.options.strip = strip;
+  p.l0 = 0.01;
+  p.re = 0.021;
+  return p;
+}
+}  // namespace
+
+// Eq. 7 read literally: p_h = (number of particles above) x rho g, for both strips, on a lattice.
+TEST(Overburden, RestingLatticeColumnCountsParticlesAbove) {
+  const int w = 5, h = 12;
+  Column c(w, h);
+  const Vec<2> g(0.0, -9.81);
+  for (auto strip : {config::Strip::Hat, config::Strip::Sharp}) {
+    std::vector<Real> ph;
+    models::Friction<2>::overburden(c.x, c.kind, c.rho, g, params(strip), ph);
+    for (size_t k = 0; k < c.x.size(); ++k) {
+      const int row = static_cast<int>(std::lround(c.x[k][1] / c.l0 - 0.5));  // -1: wall
+      const int above = h - 1 - row;
+      EXPECT_NEAR(ph[k], above * 1500.0 * 9.81, 1e-6) << config::to_string(strip) << " site " << k;
+    }
+  }
+}
+
+// "Above" is against gravity: with gravity along +x, the count runs along -x.
+TEST(Overburden, AboveMeansAgainstGravity) {
+  Column c(6, 3);
+  std::vector<Real> ph;
+  models::Friction<2>::overburden(c.x, c.kind, c.rho, Vec<2>(9.81, 0.0),
+                                  params(config::Strip::Sharp), ph);
+  // Gravity along +x: particles with smaller x are above; the first column has none above.
+  for (size_t k = 6; k < c.x.size(); ++k) {
+    const int col = static_cast<int>(std::lround(c.x[k][0] / c.l0 - 0.5));
+    EXPECT_NEAR(ph[k], col * 1500.0 * 9.81, 1e-6);
+  }
+}
+
+// The overburden sweep is O(N log N): 200 000 particles take well under a second; the check is
+// on the result (a 400-wide, 500-high block), the timing is not asserted.
+TEST(Overburden, LargeBlockBottomRowCarriesItsColumn) {
+  Column c(400, 500);
+  std::vector<Real> ph;
+  models::Friction<2>::overburden(c.x, c.kind, c.rho, Vec<2>(0.0, -9.81),
+                                  params(config::Strip::Hat), ph);
+  for (int i = 0; i < 400; ++i) EXPECT_NEAR(ph[i], 500 * 1500.0 * 9.81, 1e-3);
+}
+
+TEST(Friction, SinFromHorizontal) {
+  const Vec<2> up(0.0, 1.0);
+  EXPECT_NEAR(models::sin_from_horizontal<2>(Vec<2>(1.0, 0.0), up), 0.0, 1e-15);
+  EXPECT_NEAR(models::sin_from_horizontal<2>(Vec<2>(0.0, -2.0), up), 1.0, 1e-15);
+  EXPECT_NEAR(models::sin_from_horizontal<2>(Vec<2>(1.0, 1.0), up), std::sqrt(0.5), 1e-15);
+}
+
+namespace {
+// Two particles: a solid i on a wall j directly below; tangential sliding of i.
+struct Pair2 {
+  std::vector<Vec<2>> x{Vec<2>(0.0, 0.0), Vec<2>(0.0, -0.01)};
+  std::vector<Kind> kind{Kind::Solid, Kind::Wall};
+  std::vector<Real> rho{1000.0, 1000.0}, mu{0.5, 0.5};
+  NeighborList nl;
+  Pair2() {
+    NeighborSearch<2> s;
+    s.build(x, 0.021, nl);
+  }
+};
+}  // namespace
+
+// The impulse never reverses the relative tangential velocity and never exceeds mu N dt.
+TEST(Friction, ImpulseNeverReversesRelativeSliding) {
+  Pair2 p;
+  models::Friction<2> f;
+  const Vec<2> g(0.0, -9.81);
+  for (double v0 : {1e-4, 1e-3, 1e-2, 1.0, -0.3}) {
+    std::vector<Vec<2>> x = p.x, u{Vec<2>(v0, 0.0), Vec<2>::Zero()};
+    std::vector<Real> ph{5 * 1000 * 9.81, 6 * 1000 * 9.81};  // five particles above i
+    const double dt = 1e-3;
+    f.apply(p.nl, p.kind, p.rho, p.mu, ph, nullptr, g, params(config::Strip::Hat), dt, x, u);
+    // Same sign (or stopped), never beyond zero.
+    EXPECT_GE(u[0][0] * v0, 0.0) << "v0 = " << v0;
+    EXPECT_LE(std::abs(u[0][0]), std::abs(v0) + 1e-15);
+    // The velocity change is at most mu N dt / rho, N = (p_h + rho g) (the load i carries).
+    const double cap = 0.5 * (5 + 1) * 1000 * 9.81 * dt / 1000;
+    EXPECT_LE(std::abs(u[0][0] - v0), cap * (1 + 1e-12)) << "v0 = " << v0;
+    if (std::abs(v0) < cap) {
+      EXPECT_NEAR(u[0][0], 0.0, 1e-12);  // static: slow sliding is stopped
+    } else {
+      EXPECT_NEAR(std::abs(u[0][0] - v0), cap, 1e-12);  // kinetic: the full Coulomb force
+    }
+  }
+}
+
+// A pair with no normal load (no gravity, inertia part off) gets no friction.
+TEST(Friction, ZeroNormalLoadGivesNoFriction) {
+  Pair2 p;
+  models::Friction<2> f;
+  std::vector<Vec<2>> x = p.x, u{Vec<2>(0.5, 0.0), Vec<2>::Zero()};
+  std::vector<Real> ph{0.0, 0.0};
+  const auto rep = f.apply(p.nl, p.kind, p.rho, p.mu, ph, nullptr, Vec<2>::Zero(),
+                           params(config::Strip::Hat), 1e-3, x, u);
+  EXPECT_EQ(rep.pairs, 0);
+  EXPECT_DOUBLE_EQ(u[0][0], 0.5);
+}
