@@ -9,6 +9,9 @@
       /usr/bin/python3 scripts/figures.py martin-moyce --runs out/a --labels "l0 = 5 mm" \
           --L 0.15 --H 0.30 --data ../shared/data --out martin_moyce.png
 
+  deposits      final solid deposits with the fitted slope line and angle (after `talus repose`)
+      /usr/bin/python3 scripts/figures.py deposits --runs out/solid1 out/solid2 --out deposits.png
+
 Only reads: <run>/particles.pvd with its VTU frames, and <run>/series.csv (columns by name).
 """
 
@@ -270,6 +273,49 @@ def martin_moyce(args: argparse.Namespace) -> None:
 
 
 # ---------------------------------------------------------------------------------------------
+def deposits(args: argparse.Namespace) -> None:
+    """Final deposits with the fitted slope line and the measured angle (paper figs. 5-6).
+
+    Needs <run>/repose.json, written by `talus repose <run>`."""
+    import json
+
+    labels = _labels(args.runs, args.labels)
+    fig, axes = plt.subplots(len(args.runs), 1, figsize=(8, 2.6 * len(args.runs)), squeeze=False,
+                             layout="constrained")
+    for ax, run, label in zip(axes[:, 0], args.runs, labels):
+        path = os.path.join(run, "repose.json")
+        if not os.path.exists(path):
+            raise FigureError(f"{path} is missing: run `talus repose {run}` first")
+        r = json.load(open(path))
+        frames = to.read_pvd(run)
+        t, vtu = min(frames, key=lambda f: abs(f[0] - r["time_s"]))
+        v = to.read_vtu(vtu)
+        pts, kind = v["Points"], v["kind"]
+        solid, wall = kind == to.KIND_SOLID, kind >= to.KIND_WALL
+        ax.scatter(pts[wall, 0], pts[wall, 1], s=1, c=WALL_GREY, lw=0)
+        ax.scatter(pts[solid, 0], pts[solid, 1], s=2, c="tab:brown", lw=0)
+        prof = np.array(r["profile_m"])
+        ax.plot(prof[:, 0], prof[:, 1], "k-", lw=0.8, label="upper envelope h(x)")
+        fit = prof[(prof[:, 0] >= r["fit"]["x0_m"]) & (prof[:, 0] <= r["fit"]["x1_m"])]
+        if len(fit) >= 2:
+            k, b = np.polyfit(fit[:, 0], fit[:, 1], 1)
+            xx = np.array([fit[:, 0].min(), fit[:, 0].max()])
+            ax.plot(xx, k * xx + b, "r--", lw=1.5, label="fitted slope")
+        mu = r["friction_coefficient"]
+        ax.set_title(f"{label}: t = {t:.2f} s, angle {r['angle_deg']:.1f}° "
+                     f"(upper {r['upper_angle_deg']:.1f}°, lower {r['lower_angle_deg']:.1f}°), "
+                     f"atan(mu) = {math.degrees(math.atan(mu)):.1f}°"
+                     + ("" if r["wedge"] else "  [not a wedge]"), fontsize=9)
+        ax.set_aspect("equal")
+        ax.set_xlim(-0.02, max(0.3, prof[:, 0].max() + 0.05))
+        ax.set_ylim(-0.02, max(0.1, r["height_m"] + 0.03))
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.legend(fontsize=7, loc="upper right")
+    _write(fig, args.out)
+
+
+# ---------------------------------------------------------------------------------------------
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="figures.py", description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="figure", required=True)
@@ -305,6 +351,12 @@ def _parser() -> argparse.ArgumentParser:
                    help="folder with martin_moyce_1952_{front,height}.csv")
     m.add_argument("--out", required=True, help="image file (.png, .pdf, ...)")
     m.set_defaults(func=martin_moyce)
+
+    d = sub.add_parser("deposits", help="final deposits with the fitted slope (needs repose.json)")
+    d.add_argument("--runs", nargs="+", required=True, help="output folders")
+    d.add_argument("--labels", nargs="+", help="panel titles (default: folder names)")
+    d.add_argument("--out", required=True, help="image file (.png, .pdf, ...)")
+    d.set_defaults(func=deposits)
     return p
 
 

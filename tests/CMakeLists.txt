@@ -31,3 +31,14 @@ foreach(cf ${case_files})
                    --max-steps 5 -q)
   set_tests_properties(cli.run.${tname} PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
 endforeach()
+
+# Malformed case files (tests/cli/bad-cases/NAME.yaml, with the exit code and messages each must
+# give in NAME.expect) and I/O failures of `talus run` / `talus check`.
+add_test(NAME cli.bad_cases
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_bad_cases.sh $<TARGET_FILE:talus>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad-cases)
+set_tests_properties(cli.bad_cases PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
+add_test(NAME cli.io_errors
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_io_errors.sh $<TARGET_FILE:talus>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cli/base-case.yaml)
+set_tests_properties(cli.io_errors PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
