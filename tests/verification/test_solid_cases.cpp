@@ -66,7 +66,7 @@ const Collapse& solid2() {
 TEST(SolidCollapse, LeftHalfMovesFarLessThanRightHalf) {
   for (const auto* c : {&solid1(), &solid2()}) {
     std::cout << "left half " << c->left_shift << " m, right half " << c->right_shift << " m\n";
-    EXPECT_GT(c->right_shift, 0.02);                   // the right half has slid (4 l0)
+    EXPECT_GT(c->right_shift, 0.02);                  // the right half has slid (4 l0)
     EXPECT_LT(c->left_shift, 0.25 * c->right_shift);  // the left half barely
   }
 }

@@ -89,6 +89,8 @@ const char* to_string(FrictionStage v) {
       return "predicted";
     case FrictionStage::PredictedWithoutGravity:
       return "predicted-without-gravity";
+    case FrictionStage::PredictedWithPressure:
+      return "predicted-with-pressure";
     case FrictionStage::Corrected:
       return "corrected";
   }
@@ -406,13 +408,14 @@ void check_geometry(const Case& c, bool dim_ok, bool domain_ok, Checks& ck) {
       ck.add(p + ".dummy_layers", std::to_string(t.dummy_layers), "an integer >= 0");
       layers_ok = false;
     }
-    const int layers = t.wall_layers + t.dummy_layers;
+    // In long long and double: the sum of two large ints, or a huge re, must not overflow.
+    const long long layers = static_cast<long long>(t.wall_layers) + t.dummy_layers;
     if (layers_ok && std::isfinite(re) && re > 1.0 && static_cast<double>(layers) < re - 1e-9) {
-      const int needed = static_cast<int>(std::ceil(re - 1e-9));
+      const double needed = std::ceil(re - 1e-9);
       ck.add(p + ".dummy_layers",
              "wall_layers " + std::to_string(t.wall_layers) + " + dummy_layers " +
                  std::to_string(t.dummy_layers) + " = " + std::to_string(layers),
-             "at least " + std::to_string(needed) +
+             "at least " + num(needed) +
                  " layers in all (the wall must be as thick as numerics.influence_radius " +
                  num(re) + " l0)",
              {p + ".wall_layers", "numerics.influence_radius"});
@@ -425,7 +428,7 @@ void check_geometry(const Case& c, bool dim_ok, bool domain_ok, Checks& ck) {
     }
     if (!domain_ok || !layers_ok || !(c.l0 > 0.0) || !std::isfinite(c.l0)) continue;
     // The outer boundary: the inner box grown by all layers, except on the open top.
-    const double grow = layers * c.l0;
+    const double grow = static_cast<double>(layers) * c.l0;
     const auto [up, up_is_max] = up_axis(c);
     std::array<double, 3> lo = t.min, hi = t.max;
     for (std::size_t k = 0; k < static_cast<std::size_t>(d); ++k) {

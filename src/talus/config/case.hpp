@@ -51,18 +51,20 @@ enum class CompressibilityRhs { None, PreviousPressure };  // alpha P^n term on 
 enum class Preconditioner { Jacobi, IncompleteCholesky };
 
 // Friction of solid particles (method.md 7; docs/solid-model.md has the measured effect of each).
-enum class Strip { Sharp, Hat };         // overburden strip: |dx| < a l0, or a hat of half-width l0
-enum class FrictionStage { Predicted, PredictedWithoutGravity, Corrected };
+enum class Strip { Sharp, Hat };  // overburden strip: |dx| < a l0, or a hat of half-width l0
+// Which velocity the friction sees: u*; u* less this step's gravity increment; u* plus the last
+// step's pressure acceleration (the normal support the pressure is about to give); or u^{n+1}.
+enum class FrictionStage { Predicted, PredictedWithoutGravity, PredictedWithPressure, Corrected };
 // Normal load of a pair from the overburden: the paper's average of the two particles' p_h
 // (eq. 8), or the load the pair's upper particle carries (its p_h plus its own weight).
 enum class PairLoad { Average, Upper };
 
 struct Friction {
   Strip strip = Strip::Hat;
-  double strip_half_width = 0.65;        // -, a (times l0) of the sharp strip (paper: 0.65)
-  bool inertia = false;                  // include the relative-inertia load of eq. 6
+  double strip_half_width = 0.65;  // -, a (times l0) of the sharp strip (paper: 0.65)
+  bool inertia = false;            // include the relative-inertia load of eq. 6
   FrictionStage stage = FrictionStage::Predicted;  // on u*, on u* less gravity, or on u^{n+1}
-  int iterations = 20;                   // projected Gauss-Seidel sweeps per step
+  int iterations = 20;                             // projected Gauss-Seidel sweeps per step
   PairLoad pair_load = PairLoad::Upper;
   bool operator==(const Friction&) const = default;
 };
@@ -70,8 +72,8 @@ struct Friction {
 // Stop the run once the deposit is at rest: the largest solid speed below max_speed for hold s.
 struct Settle {
   bool enabled = false;
-  double max_speed = 1.0e-3;             // m/s
-  double hold = 0.5;                     // s
+  double max_speed = 1.0e-3;  // m/s
+  double hold = 0.5;          // s
   bool operator==(const Settle&) const = default;
 };
 

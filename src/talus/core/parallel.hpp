@@ -12,6 +12,10 @@
 
 namespace talus::par {
 
+// Loops shorter than this run on the calling thread: a parallel region costs microseconds, and
+// on a loaded machine a spinning OpenMP thread that has lost its core costs milliseconds.
+inline constexpr Index kParallelMin = 8192;
+
 inline int max_threads() {
 #ifdef _OPENMP
   return omp_get_max_threads();
@@ -31,7 +35,7 @@ inline void set_threads(int n) {
 // body(i) for i in [0, n), static schedule.
 template <class F>
 void for_each(Index n, F&& body) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (Index i = 0; i < n; ++i) body(i);
 }
 
@@ -39,9 +43,9 @@ void for_each(Index n, F&& body) {
 // order. combine(a, b) must be associative.
 template <class T, class F, class C>
 T reduce(Index n, T init, F&& value, C&& combine) {
-  const int nt = max_threads();
+  const int nt = n >= kParallelMin ? max_threads() : 1;
   std::vector<T> part(static_cast<size_t>(nt), init);
-#pragma omp parallel num_threads(nt)
+#pragma omp parallel num_threads(nt) if (nt > 1)
   {
 #ifdef _OPENMP
     const int t = omp_get_thread_num();

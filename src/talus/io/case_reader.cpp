@@ -70,9 +70,9 @@ struct Words<config::Strip> {
 };
 template <>
 struct Words<config::FrictionStage> {
-  static constexpr std::array values{config::FrictionStage::Predicted,
-                                     config::FrictionStage::PredictedWithoutGravity,
-                                     config::FrictionStage::Corrected};
+  static constexpr std::array values{
+      config::FrictionStage::Predicted, config::FrictionStage::PredictedWithoutGravity,
+      config::FrictionStage::PredictedWithPressure, config::FrictionStage::Corrected};
 };
 
 template <>

@@ -115,8 +115,9 @@ template <int D>
 FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind>& kind,
                                   const std::vector<Real>& rho, const std::vector<Real>& mu,
                                   const std::vector<Real>& p_h, const std::vector<Vec<D>>* acc,
-                                  const Vec<D>& gravity, const FrictionParams& par, Real dt,
-                                  std::vector<Vec<D>>& x, std::vector<Vec<D>>& u) {
+                                  const std::vector<Vec<D>>* pressure_acc, const Vec<D>& gravity,
+                                  const FrictionParams& par, Real dt, std::vector<Vec<D>>& x,
+                                  std::vector<Vec<D>>& u) {
   FrictionReport rep;
   const Index n = static_cast<Index>(x.size());
   const Real g = gravity.norm();
@@ -186,6 +187,10 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   if (no_g)
     for (Index i = 0; i < n; ++i)
       if (kind[i] == Kind::Solid) v[i] -= dt * gravity;
+  if (par.options.stage == config::FrictionStage::PredictedWithPressure && pressure_acc &&
+      pressure_acc->size() == v.size())
+    for (Index i = 0; i < n; ++i)
+      if (kind[i] == Kind::Solid) v[i] += dt * (*pressure_acc)[i];
   const std::vector<Vec<D>> v0 = v;
 
   for (int sweep = 0; sweep < par.options.iterations; ++sweep) {

@@ -49,12 +49,14 @@ class Friction {
 
   // Applies the friction impulses of one step to u (and moves x by dt du). mu: friction
   // coefficient per particle (solids: their own; walls: the wall friction). acc: acceleration of
-  // the previous step (used only with the inertia part).
+  // the previous step (used only with the inertia part). pressure_acc: the last step's pressure
+  // acceleration -grad P / rho (used only with the predicted-with-pressure stage).
   FrictionReport apply(const NeighborList& nl, const std::vector<config::Kind>& kind,
                        const std::vector<Real>& rho, const std::vector<Real>& mu,
                        const std::vector<Real>& p_h, const std::vector<Vec<D>>* acc,
-                       const Vec<D>& gravity, const FrictionParams& par, Real dt,
-                       std::vector<Vec<D>>& x, std::vector<Vec<D>>& u);
+                       const std::vector<Vec<D>>* pressure_acc, const Vec<D>& gravity,
+                       const FrictionParams& par, Real dt, std::vector<Vec<D>>& x,
+                       std::vector<Vec<D>>& u);
 
  private:
   struct Pair {

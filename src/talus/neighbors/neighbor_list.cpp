@@ -6,6 +6,9 @@
 #include <limits>
 
 #include "talus/core/parallel.hpp"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace talus {
 
@@ -69,22 +72,50 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
           }
         }
   };
-  par::for_each(n, [&](Index i) {
-    Index k = 0;
-    visit(i, [&](Index, Real) { ++k; });
-    out.offset[static_cast<size_t>(i) + 1] = k;
-  });
-  for (Index i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
-  out.index.resize(static_cast<size_t>(out.offset[n]));
-  out.r2.resize(static_cast<size_t>(out.offset[n]));
-  par::for_each(n, [&](Index i) {
-    Index k = out.offset[static_cast<size_t>(i)];
-    visit(i, [&](Index j, Real r2) {
-      out.index[static_cast<size_t>(k)] = j;
-      out.r2[static_cast<size_t>(k)] = r2;
-      ++k;
-    });
-  });
+  // One visit per particle: each thread fills its own buffers for a contiguous block of rows,
+  // and the blocks are concatenated in order (the same list for any thread count).
+  const int nt = n >= par::kParallelMin ? par::max_threads() : 1;
+  if (static_cast<int>(buf_index_.size()) < nt) {
+    buf_index_.resize(static_cast<size_t>(nt));
+    buf_r2_.resize(static_cast<size_t>(nt));
+  }
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+#else
+    const int t = 0, nth = 1;
+#endif
+    const Index chunk = (n + nth - 1) / nth;
+    const Index b0 = std::min<Index>(n, chunk * t), b1 = std::min<Index>(n, b0 + chunk);
+    auto& bi = buf_index_[static_cast<size_t>(t)];
+    auto& br = buf_r2_[static_cast<size_t>(t)];
+    bi.clear();
+    br.clear();
+    for (Index i = b0; i < b1; ++i) {
+      visit(i, [&](Index j, Real r2) {
+        bi.push_back(j);
+        br.push_back(r2);
+      });
+      out.offset[static_cast<size_t>(i) + 1] = static_cast<Index>(bi.size());
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      // Turn the per-block counts into global offsets.
+      Index base = 0;
+      for (int q = 0; q < nth; ++q) {
+        const Index q0 = std::min<Index>(n, chunk * q), q1 = std::min<Index>(n, q0 + chunk);
+        for (Index i = q0; i < q1; ++i) out.offset[static_cast<size_t>(i) + 1] += base;
+        base += static_cast<Index>(buf_index_[static_cast<size_t>(q)].size());
+      }
+      out.index.resize(static_cast<size_t>(base));
+      out.r2.resize(static_cast<size_t>(base));
+    }
+    const Index start = out.offset[static_cast<size_t>(b0)];
+    std::copy(bi.begin(), bi.end(), out.index.begin() + start);
+    std::copy(br.begin(), br.end(), out.r2.begin() + start);
+  }
 }
 
 template <int D>

@@ -27,9 +27,11 @@ class NeighborSearch {
   void build(const std::vector<Vec<D>>& x, Real radius, NeighborList& out);
 
  private:
-  std::vector<Index> cell_of_;     // cell of each particle
-  std::vector<Index> cell_start_;  // counting-sort offsets, size cells + 1
-  std::vector<Index> sorted_;      // particle indices ordered by cell
+  std::vector<Index> cell_of_;                 // cell of each particle
+  std::vector<Index> cell_start_;              // counting-sort offsets, size cells + 1
+  std::vector<Index> sorted_;                  // particle indices ordered by cell
+  std::vector<std::vector<Index>> buf_index_;  // per-thread rows under construction
+  std::vector<std::vector<Real>> buf_r2_;
 };
 
 // O(N^2) reference, for tests only.

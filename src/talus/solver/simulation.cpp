@@ -88,9 +88,9 @@ void Simulation<D>::apply_friction(StepReport& rep, Real dt) {
   const auto t0 = Clock::now();
   const models::FrictionParams fp{case_cfg_.numerics.friction, case_cfg_.l0, re_};
   models::Friction<D>::overburden(ps_.x, ps_.kind, rho_, gravity_, fp, p_h_);
-  const auto fr = friction_.apply(nl_, ps_.kind, rho_, mu_, p_h_,
-                                  accel_prev_.empty() ? nullptr : &accel_prev_, gravity_, fp, dt,
-                                  ps_.x, ps_.u);
+  const auto fr =
+      friction_.apply(nl_, ps_.kind, rho_, mu_, p_h_, accel_prev_.empty() ? nullptr : &accel_prev_,
+                      &pressure_acc_, gravity_, fp, dt, ps_.x, ps_.u);
   rep.friction_pairs = fr.pairs;
   rep.friction_sliding = fr.limited;
   times_.friction += since(t0);
@@ -189,6 +189,7 @@ StepReport Simulation<D>::advance(Real until) {
     const Real pref = ps_.p[i] - num.pmin_weight * (ps_.p[i] - pmin);
     acc_[i] = -ops::gradient(s, ps_.p, pref, i, corrected, uses_pressure) / rho_[i];
   });
+  pressure_acc_ = acc_;  // kept for the friction stage predicted-with-pressure
   par::for_each(n, [&](Index i) {
     if (!is_moving(ps_.kind[i])) return;
     const Vec<D> du = dt * acc_[i];
@@ -244,6 +245,7 @@ StepReport Simulation<D>::advance(Real until) {
     ps_.compact(keep);
     u_prev_.clear();
     accel_prev_.clear();
+    pressure_acc_.clear();
     refresh_material_arrays();
     lost_total_ += lost;
   }

@@ -87,7 +87,7 @@ class Simulation {
   long steps_ = 0;
   Index lost_total_ = 0;
   std::vector<Real> rho_, nu_, mu_, p_h_;
-  std::vector<Vec<D>> u_prev_, accel_prev_;
+  std::vector<Vec<D>> u_prev_, accel_prev_, pressure_acc_;
   models::Friction<D> friction_;
   bool has_solids_ = false;
   std::vector<Real> n_start_;

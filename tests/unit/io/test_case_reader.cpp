@@ -946,6 +946,29 @@ TEST(CaseReader, FrictionAndSettleOverrides) {
   EXPECT_ERROR(m, "--set:2: settle.hold: found '3', expected a number <= time.end (2 s)");
 }
 
+// Found under UBSan (fuzz target build): the sum wall_layers + dummy_layers overflowed int, and
+// the layers a huge influence radius needs overflowed the cast to int.
+TEST(CaseReader, HugeLayerCountsAndRadiusDoNotOverflow) {
+  auto m = errors(edit("max: [1.0, 0.6]", "max: [1.0, 0.6]\n      wall_layers: 2147483647"));
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m, "(2147483649 layers of particle_spacing outside min and max");
+  m = errors(edit("max: [1.0, 0.6]", "max: [1.0, 0.6]\n      dummy_layers: 2147483647"));
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m, "(2147483648 layers of particle_spacing outside min and max");
+  m = errors(kValid + "numerics:\n  influence_radius: 1e300\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m,
+               "geometry.tanks.0.dummy_layers: found 'wall_layers 1 + dummy_layers 2 = 3', "
+               "expected at least 1e+300 layers in all");
+}
+
+TEST(CaseReader, ComputedBoundsAreShownRounded) {
+  // 1.0 + 3 * 0.005 is 1.0150000000000001 in doubles; the message shows 1.015.
+  const auto m = errors(edit("max: [1.05, 0.70]", "max: [1.01, 0.70]"));
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m, "found 'outer boundary min [-0.015, -0.015], max [1.015, 0.6]'");
+}
+
 // docs/case-format.md is kept in step with the reader: its complete example reads without
 // errors, and every key the reader knows is documented.
 std::string read_docs() {
@@ -965,6 +988,39 @@ TEST(CaseReader, DocsExampleReads) {
   ASSERT_NE(end, std::string::npos);
   const std::string example = doc.substr(start + 8, end - start - 8);
   EXPECT_TRUE(errors(example).empty()) << all(errors(example));
+}
+
+// Every word of every enumerated key is listed in that key's row of the docs (the words come
+// from the reader's own "expected one of ..." message, so a word added to the reader must be
+// added to the docs).
+TEST(CaseReader, DocsListEveryWord) {
+  const std::string doc = read_docs();
+  for (const std::string key :
+       {"materials.1.kind", "numerics.source_term", "numerics.source_density",
+        "numerics.compressibility_rhs", "numerics.pressure_gradient", "numerics.preconditioner",
+        "numerics.friction.strip", "numerics.friction.stage", "numerics.friction.pair_load"}) {
+    const std::string leaf = key.substr(key.rfind('.') + 1);
+    const auto row_at = doc.find("\n| `" + leaf + "` | word |");
+    ASSERT_NE(row_at, std::string::npos) << "docs/case-format.md has no row for " << key;
+    const std::string row = doc.substr(row_at + 1, doc.find('\n', row_at + 1) - row_at - 1);
+
+    const auto m = errors(kValid, {key + "=zzz"});
+    ASSERT_FALSE(m.empty()) << key;
+    const std::string head = "--set:1: " + key + ": found 'zzz', expected one of ";
+    ASSERT_EQ(m[0].rfind(head, 0), 0u) << all(m);
+    std::string list = m[0].substr(head.size());
+    list = list.substr(0, list.find(';'));
+    std::istringstream words(list);
+    std::string w;
+    int n = 0;
+    while (std::getline(words, w, ',')) {
+      w.erase(0, w.find_first_not_of(' '));
+      EXPECT_NE(row.find("`" + w + "`"), std::string::npos)
+          << "the row of " << key << " in docs/case-format.md lacks the word `" << w << "`";
+      ++n;
+    }
+    EXPECT_GE(n, 2) << key << ": " << m[0];
+  }
 }
 
 TEST(CaseReader, DocsDescribeEveryKey) {

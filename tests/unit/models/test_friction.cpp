@@ -106,7 +106,8 @@ TEST(Friction, ImpulseNeverReversesRelativeSliding) {
     std::vector<Vec<2>> x = p.x, u{Vec<2>(v0, 0.0), Vec<2>::Zero()};
     std::vector<Real> ph{5 * 1000 * 9.81, 6 * 1000 * 9.81};  // five particles above i
     const double dt = 1e-3;
-    f.apply(p.nl, p.kind, p.rho, p.mu, ph, nullptr, g, params(config::Strip::Hat), dt, x, u);
+    f.apply(p.nl, p.kind, p.rho, p.mu, ph, nullptr, nullptr, g, params(config::Strip::Hat), dt, x,
+            u);
     // Same sign (or stopped), never beyond zero.
     EXPECT_GE(u[0][0] * v0, 0.0) << "v0 = " << v0;
     EXPECT_LE(std::abs(u[0][0]), std::abs(v0) + 1e-15);
@@ -127,7 +128,7 @@ TEST(Friction, ZeroNormalLoadGivesNoFriction) {
   models::Friction<2> f;
   std::vector<Vec<2>> x = p.x, u{Vec<2>(0.5, 0.0), Vec<2>::Zero()};
   std::vector<Real> ph{0.0, 0.0};
-  const auto rep = f.apply(p.nl, p.kind, p.rho, p.mu, ph, nullptr, Vec<2>::Zero(),
+  const auto rep = f.apply(p.nl, p.kind, p.rho, p.mu, ph, nullptr, nullptr, Vec<2>::Zero(),
                            params(config::Strip::Hat), 1e-3, x, u);
   EXPECT_EQ(rep.pairs, 0);
   EXPECT_DOUBLE_EQ(u[0][0], 0.5);
