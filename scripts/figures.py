@@ -315,6 +315,32 @@ def deposits(args: argparse.Namespace) -> None:
     _write(fig, args.out)
 
 
+def repose_sweep(args: argparse.Namespace) -> None:
+    """Measured tan(theta) against the friction coefficient, with the line tan(theta) = mu."""
+    import json
+
+    mus, tans, wedge = [], [], []
+    for run in args.runs:
+        r = json.load(open(os.path.join(run, "repose.json")))
+        mus.append(r["friction_coefficient"])
+        tans.append(math.tan(math.radians(r["angle_deg"])))
+        wedge.append(bool(r["wedge"]))
+    mus, tans, wedge = np.array(mus), np.array(tans), np.array(wedge)
+    fig, ax = plt.subplots(figsize=(5, 4.2), layout="constrained")
+    top = max(1.0, float(mus.max()) * 1.1)
+    ax.plot([0, top], [0, top], "k-", lw=1, label="tan(theta) = mu (Glover 1995, paper eq. 11)")
+    ax.fill_between([0, top], [0, 0.8 * top], [0, 1.2 * top], color="0.9", label="within 20 %")
+    ax.plot(mus[wedge], tans[wedge], "o", color="tab:brown", label="Talus, wedge deposit")
+    ax.plot(mus[~wedge], tans[~wedge], "x", color="tab:red", label="Talus, not a wedge")
+    ax.set_xlabel("friction coefficient mu (-)")
+    ax.set_ylabel("measured tan(theta) (-)")
+    ax.set_xlim(0, top)
+    ax.set_ylim(0, top)
+    ax.legend(fontsize=8)
+    ax.set_title("Angle of repose of the collapsed column", fontsize=10)
+    _write(fig, args.out)
+
+
 # ---------------------------------------------------------------------------------------------
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="figures.py", description=__doc__.split("\n")[0])
@@ -357,6 +383,11 @@ def _parser() -> argparse.ArgumentParser:
     d.add_argument("--labels", nargs="+", help="panel titles (default: folder names)")
     d.add_argument("--out", required=True, help="image file (.png, .pdf, ...)")
     d.set_defaults(func=deposits)
+
+    r = sub.add_parser("repose-sweep", help="tan(theta) against mu over runs (needs repose.json)")
+    r.add_argument("--runs", nargs="+", required=True, help="output folders")
+    r.add_argument("--out", required=True, help="image file (.png, .pdf, ...)")
+    r.set_defaults(func=repose_sweep)
     return p
 
 

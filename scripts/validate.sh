@@ -8,6 +8,13 @@ mkdir -p "$out"
 "$talus" run cases/paper/fluid2.yaml --out "$out/fluid2" --force --end-time 30 --output-interval 0.02
 "$talus" run cases/paper/fluid1.yaml --out "$out/fluid1" --force --end-time 15 --output-interval 0.02
 "$talus" run cases/hydrostatic/case.yaml --out "$out/hydrostatic" --force --end-time 3
+for c in solid1 solid2; do
+  "$talus" run "cases/paper/$c.yaml" --out "$out/$c" --force --end-time 4
+  "$talus" repose "$out/$c" > "$out/$c.repose.txt"
+done
+scripts/repose_sweep.sh "$talus" "$out/repose-sweep" > "$out/repose-sweep.md"
+/usr/bin/python3 scripts/figures.py deposits --runs "$out/solid1" "$out/solid2" --labels Solid1 Solid2 \
+  --out "$out/deposits.png"
 doc=docs/validation.md
 {
   echo "# Validation"
@@ -28,5 +35,14 @@ doc=docs/validation.md
   echo "## Hydrostatic tank"
   echo
   $py scripts/validate.py surface "$out/hydrostatic"
+  echo "## Solid collapses (talus repose on the last frame)"
+  echo
+  for c in solid1 solid2; do echo '```'; cat "$out/$c.repose.txt"; echo '```'; done
+  echo
+  echo "## Friction sweep of the collapse (solid2 geometry, mu = 0.1 .. 0.8)"
+  echo
+  cat "$out/repose-sweep.md"
+  echo
+  echo "Figures: \`$out/deposits.png\`, \`$out/repose-sweep/repose_sweep.png\`."
 } > "$doc"
 cat "$doc"

@@ -42,3 +42,7 @@ add_test(NAME cli.io_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_io_errors.sh $<TARGET_FILE:talus>
                  ${CMAKE_CURRENT_SOURCE_DIR}/cli/base-case.yaml)
 set_tests_properties(cli.io_errors PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
+add_test(NAME cli.restart
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_restart.sh $<TARGET_FILE:talus>
+                 ${CMAKE_SOURCE_DIR}/cases/hydrostatic/case.yaml)
+set_tests_properties(cli.restart PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})

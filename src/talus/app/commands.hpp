@@ -7,6 +7,8 @@
 namespace talus::app {
 
 enum ExitCode : int { Ok = 0, Usage = 1, BadCase = 2, IoFailure = 3, Numerical = 4 };
+// A run stopped by SIGINT / SIGTERM exits 128 + the signal number (130 / 143), after writing a
+// checkpoint from which --restart continues.
 
 struct RunOptions {
   std::string case_file;
@@ -16,6 +18,8 @@ struct RunOptions {
   std::optional<double> output_interval;
   std::optional<long> max_steps;
   bool force = false;
+  bool restart = false;                  // continue from the newest valid checkpoint in out_dir
+  std::optional<long> checkpoint_every;  // steps between checkpoints
   bool quiet = false;
   int threads = 0;  // 0: OMP_NUM_THREADS or all cores
   std::string command_line;

@@ -1,8 +1,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 
 #include "talus/analysis/measures.hpp"
@@ -11,6 +13,7 @@
 #include "talus/core/parallel.hpp"
 #include "talus/io/atomic_file.hpp"
 #include "talus/io/case_reader.hpp"
+#include "talus/io/checkpoint.hpp"
 #include "talus/io/csv_series.hpp"
 #include "talus/io/json.hpp"
 #include "talus/io/pvd_writer.hpp"
@@ -24,6 +27,13 @@ namespace talus::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Set by SIGINT / SIGTERM; the step loop checks it after every step. (A signal handler can only
+// reach a global: this is the one in the program.)
+std::atomic<int> g_stop_signal{0};
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal.store(sig);
+}
 
 std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--";
@@ -57,15 +67,36 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
         dir);
   }
 
+  // Restart: the newest valid checkpoint; the series are cut back to its time.
+  std::optional<SimState<D>> restored;
+  if (opt.restart) {
+    std::vector<std::string> skipped;
+    std::string path;
+    restored = io::read_latest_checkpoint<D>(dir, &skipped, &path);
+    for (const auto& m : skipped) fmt::print(stderr, "talus: warning: skipped {}\n", m);
+    if (!restored)
+      throw IoError(fmt::format("--restart: no valid checkpoint in '{}/checkpoints'", dir));
+    sim.restore(*restored);
+    if (!opt.quiet)
+      fmt::print("  restarted from {} (step {}, t = {} s)\n", path, sim.steps(), sim.time());
+  }
+
   io::write_file_atomic(dir + "/case.resolved.yaml", io::resolved_yaml(c));
   {
     std::error_code ec;
     fs::copy_file(c.source_file, dir + "/case.yaml", fs::copy_options::overwrite_existing, ec);
   }
   io::PvdWriter pvd(dir);
-  io::CsvSeries series(dir + "/series.csv", {"time_s", "dt_s", "steps", "ppe_iterations",
-                                             "ppe_residual", "max_speed_m_s", "kinetic_energy_J",
-                                             "front_x_m", "height_left_m", "max_solid_speed_m_s"});
+  if (restored) {
+    pvd.load_existing();
+    pvd.truncate_after(sim.time());
+  }
+  io::CsvSeries series(
+      dir + "/series.csv",
+      {"time_s", "dt_s", "steps", "ppe_iterations", "ppe_residual", "max_speed_m_s",
+       "kinetic_energy_J", "front_x_m", "height_left_m", "max_solid_speed_m_s"},
+      restored.has_value());
+  if (restored) series.truncate_after(sim.time());
   const double x_wall = back_wall_x(c);
   int frame = 0;
   long ppe_iters_since = 0, steps_since = 0;
@@ -86,7 +117,6 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   const auto wall0 = Clock::now();
   const double end = c.end_time;
   const double interval = c.output.interval;
-  write_output();
   long next_frame = 1;
   auto last_print = Clock::now();
   long total_iters = 0;
@@ -94,6 +124,28 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   std::string failure;
   double quiet_since = -1.0;  // settle: time since which the solids have been below the threshold
   bool settled = false;
+  // The driver's counters travel in the checkpoint, so a restarted run writes the same frames.
+  auto checkpoint = [&]() {
+    SimState<D> st = sim.state();
+    st.driver = {static_cast<double>(frame),           static_cast<double>(next_frame),
+                 static_cast<double>(ppe_iters_since), static_cast<double>(steps_since),
+                 static_cast<double>(total_iters),     quiet_since};
+    return io::write_checkpoint<D>(dir, st);
+  };
+  if (restored && restored->driver.size() == 6) {
+    frame = static_cast<int>(restored->driver[0]);
+    next_frame = static_cast<long>(restored->driver[1]);
+    ppe_iters_since = static_cast<long>(restored->driver[2]);
+    steps_since = static_cast<long>(restored->driver[3]);
+    total_iters = static_cast<long>(restored->driver[4]);
+    quiet_since = restored->driver[5];
+  } else {
+    write_output();
+  }
+  g_stop_signal.store(0);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  int stop_signal = 0;
   try {
     while (sim.time() < end - 1e-12 * end) {
       if (c.max_steps && sim.steps() >= *c.max_steps) break;
@@ -119,6 +171,16 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
           break;
         }
       }
+      if (opt.checkpoint_every && sim.steps() % *opt.checkpoint_every == 0) checkpoint();
+      if ((stop_signal = g_stop_signal.load()) != 0) {
+        const auto path = checkpoint();
+        if (tty) fmt::print(stderr, "\n");
+        fmt::print(stderr,
+                   "talus: stopped by signal {} at step {}, t = {} s; checkpoint {}\n"
+                   "  continue with: talus run {} --out {} --restart\n",
+                   stop_signal, sim.steps(), sim.time(), path, opt.case_file, dir);
+        break;
+      }
       if (tty && Clock::now() - last_print > std::chrono::milliseconds(250)) {
         last_print = Clock::now();
         const double wall = std::chrono::duration<double>(last_print - wall0).count();
@@ -130,6 +192,11 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
                    hms(wall), hms(frac > 0 ? wall * (1 - frac) / frac : NAN));
       }
     }
+    // A run stopped before its end time (--max-steps, a signal) ends with a frame of its last
+    // state, and with a checkpoint when checkpoints are on.
+    if (!settled && (pvd.entries().empty() || pvd.entries().back().first < sim.time()))
+      write_output();
+    if (opt.checkpoint_every && !stop_signal) checkpoint();
   } catch (const NumericalError& e) {
     failure = e.what();
     exit_code = Numerical;
@@ -172,10 +239,17 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
       .set("corrector", pt.corrector)
       .set("diagnostics", pt.diagnostics);
   run.set("pressure", "gauge (0 at the free surface), Pa");
-  run.set("status", exit_code != Ok ? "failed" : settled ? "settled" : "completed");
+  run.set("status", exit_code != Ok ? "failed"
+                    : stop_signal   ? "interrupted"
+                    : settled       ? "settled"
+                                    : "completed");
+  if (opt.restart) run.set("restarted", true);
   if (!failure.empty()) run.set("failure", failure);
   io::write_file_atomic(dir + "/run.json", run.dump() + "\n");
 
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (stop_signal) return 128 + stop_signal;
   if (!failure.empty()) {
     fmt::print(stderr, "talus: error: {}\n  last state written to {}/particles_{:06}.vtu\n",
                failure, dir, frame - 1);
@@ -205,6 +279,11 @@ int run(const RunOptions& opt) {
   if (opt.threads > 0) par::set_threads(opt.threads);
 
   std::error_code ec;
+  if (opt.restart) {
+    if (!fs::is_directory(opt.out_dir + "/checkpoints", ec))
+      throw IoError(fmt::format("--restart: '{}' holds no checkpoints/ folder", opt.out_dir));
+    return c.dimension == 2 ? run_dim<2>(c, opt) : run_dim<3>(c, opt);
+  }
   if (fs::exists(opt.out_dir, ec) && !fs::is_empty(opt.out_dir, ec) && !opt.force)
     throw IoError(
         fmt::format("output folder '{}' is not empty; pass --force to overwrite it", opt.out_dir));
@@ -214,8 +293,9 @@ int run(const RunOptions& opt) {
   if (opt.force) {
     for (const auto& e : fs::directory_iterator(opt.out_dir, ec)) {
       const auto fn = e.path().filename().string();
-      if (fn.rfind("particles", 0) == 0 || fn == "series.csv" || fn == "run.json")
-        fs::remove(e.path(), ec);
+      if (fn.rfind("particles", 0) == 0 || fn == "series.csv" || fn == "run.json" ||
+          fn == "checkpoints")
+        fs::remove_all(e.path(), ec);
     }
   }
   return c.dimension == 2 ? run_dim<2>(c, opt) : run_dim<3>(c, opt);

@@ -261,6 +261,36 @@ StepReport Simulation<D>::advance(Real until) {
   return rep;
 }
 
+template <int D>
+SimState<D> Simulation<D>::state() const {
+  SimState<D> s;
+  s.particles = ps_;
+  s.time = time_;
+  s.dt = dt_;
+  s.steps = steps_;
+  s.lost = lost_total_;
+  s.u_prev = u_prev_;
+  s.accel_prev = accel_prev_;
+  s.pressure_acc = pressure_acc_;
+  return s;
+}
+
+template <int D>
+void Simulation<D>::restore(const SimState<D>& s) {
+  for (auto m : s.particles.material)
+    if (m < 0 || static_cast<size_t>(m) >= case_cfg_.materials.size())
+      throw std::invalid_argument("restore: a particle's material is not in this case");
+  ps_ = s.particles;
+  time_ = s.time;
+  dt_ = s.dt;
+  steps_ = s.steps;
+  lost_total_ = static_cast<Index>(s.lost);
+  u_prev_ = s.u_prev;
+  accel_prev_ = s.accel_prev;
+  pressure_acc_ = s.pressure_acc;
+  refresh_material_arrays();
+}
+
 template class Simulation<2>;
 template class Simulation<3>;
 

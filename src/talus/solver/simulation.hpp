@@ -9,6 +9,7 @@
 #include "talus/models/friction.hpp"
 #include "talus/neighbors/neighbor_list.hpp"
 #include "talus/particles/particle_set.hpp"
+#include "talus/particles/state.hpp"
 #include "talus/pressure/ppe.hpp"
 
 namespace talus {
@@ -64,6 +65,12 @@ class Simulation {
   const PhaseTimes& phase_times() const { return times_; }
   Index lost_total() const { return lost_total_; }
   const StepReport& last() const { return last_; }
+
+  // Everything needed to continue this run bit for bit (checkpoints), and its inverse. restore()
+  // expects a state of this case (same particles, materials); it throws std::invalid_argument
+  // when the material indices do not fit.
+  SimState<D> state() const;
+  void restore(const SimState<D>& s);
 
   // Density of every particle from its material, kg/m^3.
   const std::vector<Real>& density() const { return rho_; }

@@ -963,10 +963,11 @@ TEST(CaseReader, HugeLayerCountsAndRadiusDoNotOverflow) {
 }
 
 TEST(CaseReader, ComputedBoundsAreShownRounded) {
-  // 1.0 + 3 * 0.005 is 1.0150000000000001 in doubles; the message shows 1.015.
-  const auto m = errors(edit("max: [1.05, 0.70]", "max: [1.01, 0.70]"));
+  // 0.8 + 3 * 0.005 is 0.8150000000000001 in doubles; the message shows 0.815.
+  const auto m = errors(
+      edit("max: [1.0, 0.6]", "max: [0.8, 0.6]", edit("max: [1.05, 0.70]", "max: [0.81, 0.70]")));
   ASSERT_EQ(m.size(), 1u) << all(m);
-  EXPECT_ERROR(m, "found 'outer boundary min [-0.015, -0.015], max [1.015, 0.6]'");
+  EXPECT_ERROR(m, "found 'outer boundary min [-0.015, -0.015], max [0.815, 0.6]'");
 }
 
 // docs/case-format.md is kept in step with the reader: its complete example reads without

@@ -24,6 +24,11 @@ int main(int argc, char** argv) {
   run->add_option("--max-steps", ro.max_steps, "stop after this many steps");
   run->add_option("-j,--threads", ro.threads, "threads (default: OMP_NUM_THREADS or all cores)");
   run->add_flag("--force", ro.force, "write into a non-empty output folder");
+  run->add_flag(
+      "--restart", ro.restart,
+      "continue the run in --out from its newest valid checkpoint, appending to its series");
+  run->add_option("--checkpoint-every", ro.checkpoint_every, "write a checkpoint every N steps")
+      ->check(CLI::PositiveNumber);
   run->add_flag("-q,--quiet", ro.quiet, "print nothing but errors");
 
   std::string check_file;

@@ -1,0 +1,21 @@
+#pragma once
+// Everything a run needs to continue bit for bit: the particles, the clock, the solver's
+// history and the driver's counters. Written to and read from checkpoints by io/checkpoint.
+#include <vector>
+
+#include "talus/particles/particle_set.hpp"
+
+namespace talus {
+
+template <int D>
+struct SimState {
+  ParticleSet<D> particles;
+  double time = 0.0;  // s
+  double dt = 0.0;    // s, the next step's dt
+  long steps = 0;
+  long lost = 0;                                         // particles removed so far
+  std::vector<Vec<D>> u_prev, accel_prev, pressure_acc;  // solver history (may be empty)
+  std::vector<double> driver;  // the run driver's own counters (frames written, ...)
+};
+
+}  // namespace talus

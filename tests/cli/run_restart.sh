@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Restart through the command line (issue 3): a run stopped at step 60 and continued with
+# --restart ends with the same final frame, byte for byte, as an uninterrupted run of 120 steps;
+# its particles.pvd and series.csv have strictly increasing times (none duplicated).
+set -u
+talus=$1
+case_file=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+check() { if eval "$2"; then pass=$((pass + 1)); echo "ok   $1"; else fail=$((fail + 1)); echo "FAIL $1"; fi; }
+
+"$talus" run "$case_file" --out "$tmp/a" --force -q --max-steps 60 --checkpoint-every 30 -j 1
+check "first part exits 0" "[ $? -eq 0 ]"
+check "checkpoint written" "ls $tmp/a/checkpoints/checkpoint_000000060.bin >/dev/null 2>&1"
+"$talus" run "$case_file" --out "$tmp/a" -q --max-steps 120 --restart -j 1
+check "restart exits 0" "[ $? -eq 0 ]"
+"$talus" run "$case_file" --out "$tmp/b" --force -q --max-steps 120 -j 1
+last() { grep -o 'file="[^"]*"' "$1/particles.pvd" | tail -n 1 | cut -d'"' -f2; }
+check "same final frame bytes" "cmp -s $tmp/a/$(last "$tmp/a") $tmp/b/$(last "$tmp/b")"
+increasing() { awk -F, 'NR > 1 { if ($1 + 0 <= prev && NR > 2) bad = 1; prev = $1 + 0 } END { exit bad }' "$1"; }
+check "series.csv times strictly increasing" "increasing $tmp/a/series.csv"
+pvd_times() { grep -o 'timestep="[^"]*"' "$1/particles.pvd" | cut -d'"' -f2 | awk 'NR > 1 && $1 + 0 <= prev { bad = 1 } { prev = $1 + 0 } END { exit bad }'; }
+check "particles.pvd times strictly increasing" "pvd_times $tmp/a"
+# A corrupted newest checkpoint is skipped with a warning naming it; with none valid, exit 3.
+cp -r "$tmp/a" "$tmp/c"
+for f in "$tmp"/c/checkpoints/*.bin; do printf 'garbage' > "$f"; done
+"$talus" run "$case_file" --out "$tmp/c" -q --max-steps 130 --restart -j 1 2> "$tmp/c.err"
+code=$?
+check "all checkpoints broken: exit 3" "[ $code -eq 3 ]"
+check "message names the checkpoint" "grep -q 'checkpoint_' $tmp/c.err"
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
