@@ -15,8 +15,14 @@ if(verif_srcs)
   add_executable(talus_verification_tests ${verif_srcs})
   target_link_libraries(talus_verification_tests PRIVATE talus_app GTest::gtest_main)
   target_compile_definitions(talus_verification_tests PRIVATE TALUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(talus_verification_tests PROPERTIES LABELS verification
-                       ENVIRONMENT ${TALUS_TEST_ENV} DISCOVERY_TIMEOUT 60)
+  # One ctest test per suite: the tests of a suite share runs (a dam break is computed once per
+  # process), so running each test in its own process would repeat them.
+  foreach(suite DamBreak Hydrostatic DamBreak3D SolidCollapse Restart)
+    add_test(NAME verification.${suite}
+             COMMAND talus_verification_tests --gtest_filter=${suite}.*)
+    set_tests_properties(verification.${suite} PROPERTIES LABELS verification
+                         ENVIRONMENT ${TALUS_TEST_ENV})
+  endforeach()
 endif()
 
 # Every case in cases/ must pass `talus check` and run a few steps.
@@ -46,3 +52,8 @@ add_test(NAME cli.restart
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_restart.sh $<TARGET_FILE:talus>
                  ${CMAKE_SOURCE_DIR}/cases/hydrostatic/case.yaml)
 set_tests_properties(cli.restart PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
+add_test(NAME cli.numerical_failures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_numerical_failures.sh $<TARGET_FILE:talus>
+                 ${CMAKE_SOURCE_DIR}/cases/paper/fluid2.yaml)
+set_tests_properties(cli.numerical_failures PROPERTIES LABELS "cli;short"
+                     ENVIRONMENT ${TALUS_TEST_ENV})

@@ -47,7 +47,7 @@ double sim_Z(const DamBreakSeries& s, double T) {
 // Martin & Moyce (1952) front, T = t sqrt(2g/L), Z = x/L. The issue's target is 10 % for
 // T <= 3; measured, the simulated front leads the experiment by 13-20 % for 0.8 < T < 2.2 and by
 // 5-9 % from T = 2.3 on (docs/validation.md). This test holds the part that meets 10 %.
-TEST(DamBreakFluid2, FrontWithinTenPercentOfMartinMoyceFromT2p3ToT3) {
+TEST(DamBreak, Fluid2FrontWithinTenPercentOfMartinMoyceFromT2p3ToT3) {
   const auto mm = verify::read_xy(verify::data_path("martin_moyce_1952_front.csv"));
   ASSERT_GT(mm.size(), 10u);
   int checked = 0;
@@ -62,7 +62,7 @@ TEST(DamBreakFluid2, FrontWithinTenPercentOfMartinMoyceFromT2p3ToT3) {
 
 // Regression bound on the known early lead (not the issue's target): never behind the
 // experiment, never more than 20 % ahead (measured worst: +19.8 % at T = 1.19).
-TEST(DamBreakFluid2, FrontNeverBehindAndAtMostTwentyPercentAheadForTUpTo3) {
+TEST(DamBreak, Fluid2FrontNeverBehindAndAtMostTwentyPercentAheadForTUpTo3) {
   const auto mm = verify::read_xy(verify::data_path("martin_moyce_1952_front.csv"));
   for (auto [T, Z] : mm) {
     if (T <= 0.0 || T > 3.0) continue;
@@ -74,7 +74,7 @@ TEST(DamBreakFluid2, FrontNeverBehindAndAtMostTwentyPercentAheadForTUpTo3) {
 
 // The surge speed dZ/dT over T = 2..3 matches Martin & Moyce within 10 %: the lead above is an
 // offset in time, not a wrong speed.
-TEST(DamBreakFluid2, SurgeSpeedMatchesMartinMoyceWithinTenPercent) {
+TEST(DamBreak, Fluid2SurgeSpeedMatchesMartinMoyceWithinTenPercent) {
   const auto mm = verify::read_xy(verify::data_path("martin_moyce_1952_front.csv"));
   std::vector<double> T, Z;
   for (auto [a, b] : mm) {
@@ -87,7 +87,7 @@ TEST(DamBreakFluid2, SurgeSpeedMatchesMartinMoyceWithinTenPercent) {
 }
 
 // Residual height at the back wall, eta = h/H against tau = t sqrt(g/L): within 0.05 (issue 2).
-TEST(DamBreakFluid2, ColumnHeightWithinFiveHundredthsOfMartinMoyceForTauUpTo3) {
+TEST(DamBreak, Fluid2ColumnHeightWithinFiveHundredthsOfMartinMoyceForTauUpTo3) {
   const auto mm = verify::read_xy(verify::data_path("martin_moyce_1952_height.csv"));
   int checked = 0;
   for (auto [tau, eta] : mm) {
@@ -100,7 +100,7 @@ TEST(DamBreakFluid2, ColumnHeightWithinFiveHundredthsOfMartinMoyceForTauUpTo3) {
 }
 
 // Fluid1 (nu = 1e-2) is slower: its front is behind Fluid2's at every time after the start.
-TEST(DamBreakFluid1, FrontBehindFluid2) {
+TEST(DamBreak, Fluid1FrontBehindFluid2) {
   const auto& a = fluid1();
   const auto& b = fluid2();
   for (double t = 0.1; t <= 0.4 + 1e-9; t += 0.05) {

@@ -200,9 +200,19 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   } catch (const NumericalError& e) {
     failure = e.what();
     exit_code = Numerical;
-    const auto name = fmt::format("particles_{:06}.vtu", frame++);
-    io::write_vtu<D>(dir + "/" + name, sim.particles(), sim.time());
-    pvd.add(sim.time(), name);
+    // The state the failing step left is not a frame of the series (the PVD keeps its good
+    // frames); it is written beside it, with the particles the error names.
+    io::write_vtu<D>(dir + "/failure_state.vtu", sim.particles(), sim.time());
+    failure += fmt::format("\n  state at the failure: {}/failure_state.vtu", dir);
+    if (!pvd.entries().empty())
+      failure += fmt::format("; last good frame: {}/{} (t = {} s)", dir,
+                             pvd.entries().back().second, pvd.entries().back().first);
+    if (!sim.offenders().empty()) {
+      io::write_vtu<D>(dir + "/failure_particles.vtu", sim.particles(), sim.time(),
+                       &sim.offenders());
+      failure += fmt::format("\n  the {} particles concerned: {}/failure_particles.vtu",
+                             sim.offenders().size(), dir);
+    }
   }
   if (tty) fmt::print(stderr, "\n");
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
@@ -251,8 +261,7 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   std::signal(SIGTERM, SIG_DFL);
   if (stop_signal) return 128 + stop_signal;
   if (!failure.empty()) {
-    fmt::print(stderr, "talus: error: {}\n  last state written to {}/particles_{:06}.vtu\n",
-               failure, dir, frame - 1);
+    fmt::print(stderr, "talus: error: {}\n", failure);
     return exit_code;
   }
   if (!opt.quiet) {

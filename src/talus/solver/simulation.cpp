@@ -213,11 +213,13 @@ StepReport Simulation<D>::advance(Real until) {
     std::ostringstream m;
     m << "non-finite velocity at step " << steps_ << ", t = " << time_ << " s; particle ids:";
     int shown = 0;
-    for (Index i = 0; i < n && shown < 10; ++i)
+    offenders_.clear();
+    for (Index i = 0; i < n; ++i)
       if (!ps_.u[i].allFinite() || !ps_.x[i].allFinite()) {
-        m << ' ' << ps_.id[i];
-        ++shown;
+        offenders_.push_back(i);
+        if (shown++ < 10) m << ' ' << ps_.id[i];
       }
+    if (shown > 10) m << " ... (" << shown << " in all)";
     m << " (likely cause: time step too large for the pressure, or particles overlapping)";
     throw NumericalError(m.str());
   }
@@ -254,6 +256,19 @@ StepReport Simulation<D>::advance(Real until) {
   rep.dt = dt;
   rep.max_speed = vmax;
   rep.courant = vmax * dt / case_cfg_.l0;
+  // A fixed step that the flow has outgrown: stop after 10 steps in a row above Courant 1.
+  courant_over_ = (num.dt_fixed && rep.courant > 1.0) ? courant_over_ + 1 : 0;
+  if (courant_over_ >= 10) {
+    offenders_.clear();
+    for (Index i = 0; i < ps_.size(); ++i)
+      if (is_moving(ps_.kind[i]) && ps_.u[i].norm() * dt > case_cfg_.l0) offenders_.push_back(i);
+    std::ostringstream m;
+    m << "Courant number " << rep.courant << " above 1 for 10 steps in a row at step " << steps_
+      << ", t = " << time_ << " s (fixed dt " << dt << " s, max speed " << vmax << " m/s, "
+      << offenders_.size() << " particles moving more than l0 per step): reduce numerics.dt_fixed "
+      << "or remove it to use the Courant-limited step";
+    throw NumericalError(m.str());
+  }
   rep.lost = lost;
   dt_ = choose_dt(vmax);
   times_.diagnostics += since(t0);

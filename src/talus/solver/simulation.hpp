@@ -65,6 +65,8 @@ class Simulation {
   const PhaseTimes& phase_times() const { return times_; }
   Index lost_total() const { return lost_total_; }
   const StepReport& last() const { return last_; }
+  // Particles (indices) named by the last NumericalError, e.g. those with a NaN velocity.
+  const std::vector<Index>& offenders() const { return offenders_; }
 
   // Everything needed to continue this run bit for bit (checkpoints), and its inverse. restore()
   // expects a state of this case (same particles, materials); it throws std::invalid_argument
@@ -97,6 +99,8 @@ class Simulation {
   std::vector<Vec<D>> u_prev_, accel_prev_, pressure_acc_;
   models::Friction<D> friction_;
   bool has_solids_ = false;
+  std::vector<Index> offenders_;
+  int courant_over_ = 0;
   std::vector<Real> n_start_;
   std::vector<Vec<D>> acc_, x_old_;
   NeighborSearch<D> search_;
