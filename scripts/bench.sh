@@ -50,5 +50,14 @@ PY
   for t in 1 2; do
     row "$t" fluid2-adaptive cases/paper/fluid2.yaml --end-time 1 --output-interval 1
   done
+  echo
+  echo "## Micro benchmarks (Google Benchmark, 1 thread, median of 3 repetitions)"
+  echo
+  echo "Scaled dam break: the paper's column and tank at l0 = 5 mm / s in 2D (10 mm / s in 3D); the argument is s (and 1 for solids in whole_step)."
+  echo
+  echo '```'
+  OMP_NUM_THREADS=1 "$build/bench/talus_bench" --benchmark_repetitions=3 \
+    --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 2>&1 | grep -v '^\*\*\*WARNING'
+  echo '```'
 } > "$doc"
 cat "$doc"
