@@ -95,13 +95,13 @@ expect out-is-a-file 3 "'$tmp/afile'" -- run "$case_file" --out "$tmp/afile" "${
 also '[ "$(cat "$tmp/afile")" = data ]' "the file was changed"
 report out-is-a-file
 
-expect out-is-a-file-force 3 "cannot create output folder '$tmp/afile'" -- \
+expect out-is-a-file-force 3 "output path '$tmp/afile' exists and is not a folder" -- \
   run "$case_file" --out "$tmp/afile" --force "${steps[@]}"
 also '[ "$(cat "$tmp/afile")" = data ]' "the file was changed"
 report out-is-a-file-force
 
 : > "$tmp/empty-file"
-expect out-is-an-empty-file 3 "cannot create output folder '$tmp/empty-file'" -- \
+expect out-is-an-empty-file 3 "output path '$tmp/empty-file' exists and is not a folder" -- \
   run "$case_file" --out "$tmp/empty-file" "${steps[@]}"
 report out-is-an-empty-file
 

@@ -293,6 +293,8 @@ int run(const RunOptions& opt) {
       throw IoError(fmt::format("--restart: '{}' holds no checkpoints/ folder", opt.out_dir));
     return c.dimension == 2 ? run_dim<2>(c, opt) : run_dim<3>(c, opt);
   }
+  if (fs::exists(opt.out_dir, ec) && !fs::is_directory(opt.out_dir, ec))
+    throw IoError(fmt::format("output path '{}' exists and is not a folder", opt.out_dir));
   if (fs::exists(opt.out_dir, ec) && !fs::is_empty(opt.out_dir, ec) && !opt.force)
     throw IoError(
         fmt::format("output folder '{}' is not empty; pass --force to overwrite it", opt.out_dir));

@@ -1,6 +1,10 @@
 #include "talus/geometry/build.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+
+#include "talus/core/error.hpp"
 
 namespace talus::geometry {
 
@@ -10,8 +14,35 @@ int cells(double a, double b, double l0) {
 }
 }  // namespace
 
+double count_particles(const config::Case& c) {
+  const int d = c.dimension;
+  double total = 0.0;
+  for (const auto& b : c.blocks) {
+    double n = 1.0;
+    for (int k = 0; k < d; ++k) n *= std::max(0.0, std::round((b.max[k] - b.min[k]) / c.l0));
+    total += n;
+  }
+  for (const auto& t : c.tanks) {
+    const double layers = t.wall_layers + t.dummy_layers;
+    double outer = 1.0, inner = 1.0;
+    for (int k = 0; k < d; ++k) {
+      const double m = std::max(0.0, std::round((t.max[k] - t.min[k]) / c.l0));
+      inner *= m;
+      outer *= m + (k == d - 1 ? layers : 2 * layers);
+    }
+    total += outer - inner;
+  }
+  return total;
+}
+
 template <int D>
 ParticleSet<D> build_particles(const config::Case& c) {
+  const double count = count_particles(c);
+  if (count > kMaxParticles)
+    throw CaseError(fmt::format(
+        "{}: the case would make {:.3g} particles (particle_spacing {} m), more than the limit "
+        "of {:.0e}: check particle_spacing and the sizes of the blocks and tanks",
+        c.source_file, count, c.l0, kMaxParticles));
   ParticleSet<D> ps;
   const double l0 = c.l0;
   std::int64_t next_id = 0;

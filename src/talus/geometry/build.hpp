@@ -10,6 +10,13 @@ namespace talus::geometry {
 // below the open top (the top is the max face of the last axis: y in 2D, z in 3D). A site's layer
 // is how many spacings it lies outside the box (the largest over the axes); layers 0 ..
 // wall_layers-1 are wall particles, the rest dummies.
+// Throws CaseError when the case would make more than this many particles (about 10 GB): a
+// mistyped spacing should fail at once, not fill the memory.
+inline constexpr double kMaxParticles = 5.0e7;
+
+// Number of particles the case makes (blocks and tanks), computed without building them.
+double count_particles(const config::Case& c);
+
 template <int D>
 ParticleSet<D> build_particles(const config::Case& c);
 

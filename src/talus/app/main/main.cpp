@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   app::RunOptions ro;
   for (int i = 0; i < argc; ++i) ro.command_line += (i ? " " : "") + std::string(argv[i]);
   auto* run = cli.add_subcommand("run", "run a case and write its results to a folder");
-  run->add_option("case", ro.case_file, "case file (YAML)")->required()->check(CLI::ExistingFile);
+  // Not CLI::ExistingFile: a missing case is a case error (exit 2) with the reader's message.
+  run->add_option("case", ro.case_file, "case file (YAML)")->required();
   run->add_option("-o,--out", ro.out_dir, "output folder")->required();
   run->add_option("--set", ro.overrides, "override a case value: key.path=value (repeatable)");
   run->add_option("--end-time", ro.end_time, "end time, s");
