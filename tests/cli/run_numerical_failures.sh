@@ -5,10 +5,7 @@
 set -u
 talus=$1
 case_file=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-check() { if eval "$2"; then pass=$((pass + 1)); echo "ok   $1"; else fail=$((fail + 1)); echo "FAIL $1"; fi; }
+source "$(dirname "$0")/check_lib.sh"
 provoke() {  # name, expected message part, overrides...
   local name=$1 want=$2; shift 2
   local d="$tmp/$name"
@@ -25,5 +22,4 @@ provoke ppe-not-converged "did not converge" --set numerics.ppe_max_iterations=1
 provoke courant-too-high "Courant number" --set numerics.dt_fixed=0.01
 check "courant-too-high: offending particles written" "[ -s $tmp/courant-too-high/failure_particles.vtu ]"
 provoke time-step-collapse "fell below dt_min" --set numerics.dt_min=9e-4
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

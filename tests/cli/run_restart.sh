@@ -5,10 +5,7 @@
 set -u
 talus=$1
 case_file=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-check() { if eval "$2"; then pass=$((pass + 1)); echo "ok   $1"; else fail=$((fail + 1)); echo "FAIL $1"; fi; }
+source "$(dirname "$0")/check_lib.sh"
 
 "$talus" run "$case_file" --out "$tmp/a" --force -q --max-steps 60 --checkpoint-every 30 -j 1
 check "first part exits 0" "[ $? -eq 0 ]"
@@ -29,5 +26,4 @@ for f in "$tmp"/c/checkpoints/*.bin; do printf 'garbage' > "$f"; done
 code=$?
 check "all checkpoints broken: exit 3" "[ $code -eq 3 ]"
 check "message names the checkpoint" "grep -q 'checkpoint_' $tmp/c.err"
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish
