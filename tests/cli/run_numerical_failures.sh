@@ -22,4 +22,14 @@ provoke ppe-not-converged "did not converge" --set numerics.ppe_max_iterations=1
 provoke courant-too-high "Courant number" --set numerics.dt_fixed=0.01
 check "courant-too-high: offending particles written" "[ -s $tmp/courant-too-high/failure_particles.vtu ]"
 provoke time-step-collapse "fell below dt_min" --set numerics.dt_min=9e-4
+# Particles leaving the domain (gravity turned upwards, the domain cut above the open tank):
+# stop by default, warn when asked.
+provoke lost-particles "have left the domain" --set domain.max=[1.05,0.62] --set gravity=[0,9.81] --set time.end=0.5
+d="$tmp/lost-warn"
+"$talus" run "$case_file" --out "$d" --force -q -j 1 --end-time 0.5 --set domain.max=[1.05,0.62] --set gravity=[0,9.81] \
+  --set numerics.on_lost_particles=warn 2> "$d.err"
+code=$?
+check "lost-particles warn: exit 0" "[ $code -eq 0 ]"
+check "lost-particles warn: one warning" "[ \$(grep -c 'left the domain' $d.err) -eq 1 ]"
+check "lost-particles warn: run.json lists it" "grep -q 'left the domain' $d/run.json"
 finish

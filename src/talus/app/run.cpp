@@ -146,6 +146,8 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   int stop_signal = 0;
+  bool warned_lost = false;
+  std::vector<std::string> warnings;
   try {
     while (sim.time() < end - 1e-12 * end) {
       if (c.max_steps && sim.steps() >= *c.max_steps) break;
@@ -170,6 +172,13 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
           write_output();
           break;
         }
+      }
+      if (rep.lost > 0 && !warned_lost && sim.lost_total() > c.numerics.max_lost_particles) {
+        warned_lost = true;  // on_lost_particles: warn (stop would have thrown)
+        warnings.push_back(fmt::format("{} particles left the domain by t = {} s (limit {})",
+                                       sim.lost_total(), sim.time(),
+                                       c.numerics.max_lost_particles));
+        fmt::print(stderr, "{}talus: warning: {}\n", tty ? "\n" : "", warnings.back());
       }
       if (opt.checkpoint_every && sim.steps() % *opt.checkpoint_every == 0) checkpoint();
       if ((stop_signal = g_stop_signal.load()) != 0) {
@@ -254,6 +263,8 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
                     : settled       ? "settled"
                                     : "completed");
   if (opt.restart) run.set("restarted", true);
+  run["warnings"] = io::Json::array();
+  for (const auto& w : warnings) run["warnings"].push(w);
   if (!failure.empty()) run.set("failure", failure);
   io::write_file_atomic(dir + "/run.json", run.dump() + "\n");
 

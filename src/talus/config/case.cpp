@@ -97,6 +97,16 @@ const char* to_string(FrictionStage v) {
   return "?";
 }
 
+const char* to_string(OnTrouble v) {
+  switch (v) {
+    case OnTrouble::Stop:
+      return "stop";
+    case OnTrouble::Warn:
+      return "warn";
+  }
+  return "?";
+}
+
 const char* to_string(PairLoad v) {
   switch (v) {
     case PairLoad::Average:
@@ -283,6 +293,9 @@ void check_numerics(const Numerics& n, Checks& ck) {
           "a number in (0, 1)");
   if (n.ppe_max_iterations < 1) {
     ck.add(p + "ppe_max_iterations", std::to_string(n.ppe_max_iterations), "an integer >= 1");
+  }
+  if (n.max_lost_particles < 0) {
+    ck.add(p + "max_lost_particles", std::to_string(n.max_lost_particles), "an integer >= 0");
   }
   const Friction& f = n.friction;
   ck.need(f.strip_half_width > 0.0 && f.strip_half_width <= 2.0, p + "friction.strip_half_width",

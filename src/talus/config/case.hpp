@@ -49,6 +49,7 @@ enum class DensityAt { StepStart, Predicted };             // which n enters the
 enum class Gradient { Standard, Corrected };               // pressure gradient (method 4, 10.1)
 enum class CompressibilityRhs { None, PreviousPressure };  // alpha P^n term on the RHS
 enum class Preconditioner { Jacobi, IncompleteCholesky };
+enum class OnTrouble { Stop, Warn };  // what a run does when a limit is passed
 
 // Friction of solid particles (method.md 7; docs/solid-model.md has the measured effect of each).
 enum class Strip { Sharp, Hat };  // overburden strip: |dx| < a l0, or a hat of half-width l0
@@ -103,6 +104,8 @@ struct Numerics {
       Preconditioner::IncompleteCholesky;  // IC(0): 34 vs 147 it (fluid2)
   double ppe_tolerance = 1.0e-8;           // -, relative residual |r|/|b|
   int ppe_max_iterations = 2000;
+  int max_lost_particles = 0;                     // moving particles that may leave the domain
+  OnTrouble on_lost_particles = OnTrouble::Stop;  // beyond that: stop (exit 4) or warn
   Friction friction;
 
   bool operator==(const Numerics&) const = default;
@@ -143,6 +146,7 @@ const char* to_string(Preconditioner v);
 const char* to_string(Strip v);
 const char* to_string(FrictionStage v);
 const char* to_string(PairLoad v);
+const char* to_string(OnTrouble v);
 
 int material_index(const Case& c, const std::string& name);  // -1 when absent
 

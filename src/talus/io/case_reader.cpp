@@ -59,6 +59,10 @@ struct Words<config::CompressibilityRhs> {
                                      config::CompressibilityRhs::None};
 };
 template <>
+struct Words<config::OnTrouble> {
+  static constexpr std::array values{config::OnTrouble::Stop, config::OnTrouble::Warn};
+};
+template <>
 struct Words<config::Preconditioner> {
   static constexpr std::array values{config::Preconditioner::Jacobi,
                                      config::Preconditioner::IncompleteCholesky};
@@ -600,7 +604,8 @@ using NumericsMember =
     std::variant<double Numerics::*, int Numerics::*, bool Numerics::*,
                  std::optional<double> Numerics::*, config::SourceTerm Numerics::*,
                  config::DensityAt Numerics::*, config::Gradient Numerics::*,
-                 config::CompressibilityRhs Numerics::*, config::Preconditioner Numerics::*>;
+                 config::CompressibilityRhs Numerics::*, config::Preconditioner Numerics::*,
+                 config::OnTrouble Numerics::*>;
 
 struct NumericsKey {
   const char* key;
@@ -631,6 +636,8 @@ const NumericsKey kNumericsKeys[] = {
     {"preconditioner", &Numerics::preconditioner},
     {"ppe_tolerance", &Numerics::ppe_tolerance},
     {"ppe_max_iterations", &Numerics::ppe_max_iterations},
+    {"max_lost_particles", &Numerics::max_lost_particles},
+    {"on_lost_particles", &Numerics::on_lost_particles},
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -243,6 +243,23 @@ StepReport Simulation<D>::advance(Real until) {
         break;
       }
   }
+  if (lost > 0 && lost_total_ + lost > num.max_lost_particles &&
+      num.on_lost_particles == config::OnTrouble::Stop) {
+    offenders_.clear();
+    std::ostringstream m;
+    m << lost_total_ + lost << " particles have left the domain at step " << steps_
+      << ", t = " << time_ << " s (numerics.max_lost_particles = " << num.max_lost_particles
+      << "); ids:";
+    int shown = 0;
+    for (Index i = 0; i < n; ++i)
+      if (!keep[i]) {
+        offenders_.push_back(i);
+        if (shown++ < 10) m << ' ' << ps_.id[i];
+      }
+    m << " (likely cause: a domain too small for the splash, or a blow-up; enlarge domain, or "
+         "raise max_lost_particles / set on_lost_particles: warn)";
+    throw NumericalError(m.str());
+  }
   if (lost > 0) {
     ps_.compact(keep);
     u_prev_.clear();
