@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "talus/core/parallel.hpp"
 #ifdef _OPENMP
@@ -23,6 +24,8 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
   Vec<D> lo = Vec<D>::Constant(std::numeric_limits<Real>::max());
   Vec<D> hi = Vec<D>::Constant(std::numeric_limits<Real>::lowest());
   for (const auto& p : x) {
+    if (!p.allFinite())  // a NaN cell index would be undefined: callers check first
+      throw std::domain_error("neighbour search: a position is not finite");
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }

@@ -84,6 +84,26 @@ Real Simulation<D>::choose_dt(Real max_speed) const {
 }
 
 template <int D>
+void Simulation<D>::check_finite(const char* phase) {
+  const Index n = ps_.size();
+  const Real bad = par::max(
+      n, [&](Index i) -> Real { return ps_.x[i].allFinite() && ps_.u[i].allFinite() ? 0.0 : 1.0; });
+  if (bad == 0.0) return;
+  offenders_.clear();
+  std::ostringstream m;
+  m << "non-finite position or velocity after " << phase << " at step " << steps_ + 1
+    << ", t = " << time_ << " s; particle ids:";
+  for (Index i = 0; i < n; ++i)
+    if (!ps_.x[i].allFinite() || !ps_.u[i].allFinite()) {
+      if (offenders_.size() < 10) m << ' ' << ps_.id[i];
+      offenders_.push_back(i);
+    }
+  if (offenders_.size() > 10) m << " ... (" << offenders_.size() << " in all)";
+  m << " (likely cause: a time step too large for the viscosity or the pressure)";
+  throw NumericalError(m.str());
+}
+
+template <int D>
 void Simulation<D>::apply_friction(StepReport& rep, Real dt) {
   const auto t0 = Clock::now();
   const models::FrictionParams fp{case_cfg_.numerics.friction, case_cfg_.l0, re_};
@@ -132,6 +152,8 @@ StepReport Simulation<D>::advance(Real until) {
     ps_.x[i] += dt * ps_.u[i];
   });
   times_.explicit_forces += since(t0);
+
+  check_finite("the predictor (gravity and viscosity)");
 
   // Neighbours at x*.
   t0 = Clock::now();

@@ -82,6 +82,8 @@ class Simulation {
  private:
   void refresh_material_arrays();
   void apply_friction(StepReport& rep, Real dt);
+  // Throws NumericalError naming the particles whose position or velocity is not finite.
+  void check_finite(const char* phase);
   Real choose_dt(Real max_speed) const;
   ops::Support<D> support(const NeighborList& nl) const {
     return ops::Support<D>{ps_.x, nl, re_ * re_, derived_.ref.n0, derived_.ref.lambda};
