@@ -222,29 +222,16 @@ StepReport Simulation<D>::advance(Real until) {
   // ... or on u^{n+1}, after the pressure has resolved the normal motion.
   if (has_solids_ && friction_after) apply_friction(rep, dt);
 
+  check_finite("the pressure correction");
+
   // Diagnostics, lost particles, next dt.
   t0 = Clock::now();
   time_ += dt;
   ++steps_;
   const Real vmax = std::sqrt(par::max(n, [&](Index i) -> Real {
     if (!is_moving(ps_.kind[i])) return 0.0;
-    const Real v2 = ps_.u[i].squaredNorm();
-    return std::isfinite(v2) ? v2 : std::numeric_limits<Real>::infinity();
+    return ps_.u[i].squaredNorm();
   }));
-  if (!std::isfinite(vmax)) {
-    std::ostringstream m;
-    m << "non-finite velocity at step " << steps_ << ", t = " << time_ << " s; particle ids:";
-    int shown = 0;
-    offenders_.clear();
-    for (Index i = 0; i < n; ++i)
-      if (!ps_.u[i].allFinite() || !ps_.x[i].allFinite()) {
-        offenders_.push_back(i);
-        if (shown++ < 10) m << ' ' << ps_.id[i];
-      }
-    if (shown > 10) m << " ... (" << shown << " in all)";
-    m << " (likely cause: time step too large for the pressure, or particles overlapping)";
-    throw NumericalError(m.str());
-  }
   rep.max_solid_speed = std::sqrt(par::max(n, [&](Index i) -> Real {
     return ps_.kind[i] == Kind::Solid ? ps_.u[i].squaredNorm() : 0.0;
   }));
