@@ -28,6 +28,7 @@ fi
 
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/report_lib.sh"
 passed=0
 failed=0
 
@@ -60,17 +61,7 @@ check() {
       problems+=("stderr lacks '$line'")
     fi
   done < <(tail -n +2 "$expect")
-  if [ ${#problems[@]} -eq 0 ]; then
-    printf 'PASS %s\n' "$name"
-    passed=$((passed + 1))
-  else
-    printf 'FAIL %s\n' "$name"
-    local p
-    for p in "${problems[@]}"; do printf '       %s\n' "$p"; done
-    printf '       stderr was:\n'
-    sed 's/^/         | /' "$tmp/stderr"
-    failed=$((failed + 1))
-  fi
+  report "$name"
 }
 
 base="$folder/../base-case.yaml"

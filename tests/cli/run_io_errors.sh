@@ -21,6 +21,7 @@ fi
 
 tmp=$(mktemp -d)
 trap 'chmod -R u+w "$tmp" 2>/dev/null; rm -rf "$tmp"' EXIT
+source "$(dirname "$0")/report_lib.sh"
 passed=0
 failed=0
 problems=()
@@ -52,20 +53,6 @@ also() {
   if ! eval "$1"; then problems+=("$2"); fi
 }
 
-report() {
-  local name=$1
-  if [ ${#problems[@]} -eq 0 ]; then
-    printf 'PASS %s\n' "$name"
-    passed=$((passed + 1))
-  else
-    printf 'FAIL %s\n' "$name"
-    local p
-    for p in "${problems[@]}"; do printf '       %s\n' "$p"; done
-    printf '       stderr was:\n'
-    sed 's/^/         | /' "$tmp/stderr"
-    failed=$((failed + 1))
-  fi
-}
 
 skip() { printf 'SKIP %s (%s)\n' "$1" "$2"; }
 

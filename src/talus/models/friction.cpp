@@ -85,9 +85,9 @@ void Friction<D>::overburden(const std::vector<Vec<D>>& x, const std::vector<Kin
             acc += w * it->second;
         }
     } else {
-      // Sharp strip |dx| < a l0 (paper): with a < 1 at most the particles of the same lattice
-      // column; binned into columns of width l0, checked exactly for a <= 0.5 + ...: we keep
-      // the column of the particle (rounded lateral coordinate), which is exact on a lattice.
+      // Sharp strip |dx| < a l0 (paper): particles are binned into columns of width l0 by their
+      // rounded lateral coordinate and counted when they lie within a l0 of that column's line;
+      // exact on a lattice (where a = 0.65 selects exactly one column).
       const long long b0 = std::llround(s[0]);
       const long long b1 = D == 3 ? std::llround(s[1]) : 0;
       const Real d0 = s[0] - b0, d1 = s[1] - b1;
