@@ -78,6 +78,12 @@ ReposeResult repose_angle(const std::vector<double>& xs, const std::vector<doubl
       r.fit_x0 = std::min(r.fit_x0, x);
       r.fit_x1 = std::max(r.fit_x1, x);
     }
+  if (all.n < 2) {
+    // No bin, or one, between lo and hi of the height: the surface drops from above hi to below
+    // lo within a bin or two (a standing face), no slope to fit.
+    r.angle_deg = 90.0;
+    r.fit_x0 = r.fit_x1 = xmin + peak * l0;
+  }
   r.wedge = all.n >= 5 && all.r2 >= 0.95;
   return r;
 }

@@ -113,6 +113,10 @@ const char* to_string(PairLoad v) {
       return "average";
     case PairLoad::Upper:
       return "upper";
+    case PairLoad::Isotropic:
+      return "isotropic";
+    case PairLoad::Pressure:
+      return "pressure";
   }
   return "?";
 }
@@ -300,6 +304,10 @@ void check_numerics(const Numerics& n, Checks& ck) {
   const Friction& f = n.friction;
   ck.need(f.strip_half_width > 0.0 && f.strip_half_width <= 2.0, p + "friction.strip_half_width",
           f.strip_half_width, "a number in (0, 2] (times l0)");
+  if (n.re_over_l0 > 1.0)  // (an invalid influence radius has its own message)
+    ck.need(f.contact_distance > 0.0 && f.contact_distance <= n.re_over_l0,
+            p + "friction.contact_distance", f.contact_distance,
+            "a number in (0, re/l0] (times l0)");
   if (f.iterations < 1 || f.iterations > 1000) {
     ck.add(p + "friction.iterations", std::to_string(f.iterations), "an integer in [1, 1000]");
   }
@@ -383,7 +391,14 @@ void check_geometry(const Case& c, bool dim_ok, bool domain_ok, Checks& ck) {
   for (std::size_t i = 0; i < c.blocks.size(); ++i) {
     const Block& b = c.blocks[i];
     const std::string p = "geometry.blocks." + std::to_string(i);
-    check_material_ref(c, p + ".material", b.material, false, ck);
+    // A block with a motion is a gate of wall particles; any other block is fluid or solid.
+    check_material_ref(c, p + ".material", b.material, b.motion.enabled, ck);
+    if (b.motion.enabled) {
+      const std::string q = p + ".motion";
+      ck.need(b.motion.start >= 0.0, q + ".start", b.motion.start, "a number >= 0 (s)");
+      ck.need(b.motion.stop > b.motion.start, q + ".stop", b.motion.stop,
+              "a time after motion.start (s)", {q + ".start"});
+    }
     if (!dim_ok) continue;
     if (!ordered(b.min, b.max, d)) {
       ck.add(p + ".max", vec(b.max, d), "every component greater than min " + vec(b.min, d),
@@ -396,6 +411,22 @@ void check_geometry(const Case& c, bool dim_ok, bool domain_ok, Checks& ck) {
     if (domain_ok && !inside(b.min, b.max, c.domain_min, c.domain_max, d, tol)) {
       ck.add(p, box(b.min, b.max, d),
              "a block inside the domain (" + box(c.domain_min, c.domain_max, d) + ")", inputs);
+    } else if (domain_ok && b.motion.enabled && b.motion.stop > b.motion.start) {
+      // Where the gate ends up: it must stay inside the domain.
+      std::array<double, 3> lo = b.min, hi = b.max;
+      const double span = b.motion.stop - b.motion.start;
+      for (int k = 0; k < d; ++k) {
+        lo[static_cast<size_t>(k)] += span * b.motion.velocity[static_cast<size_t>(k)];
+        hi[static_cast<size_t>(k)] += span * b.motion.velocity[static_cast<size_t>(k)];
+      }
+      if (!inside(lo, hi, c.domain_min, c.domain_max, d, tol)) {
+        inputs.insert(inputs.end(),
+                      {p + ".motion.velocity", p + ".motion.start", p + ".motion.stop"});
+        ck.add(p + ".motion", "a gate ending at " + box(lo, hi, d),
+               "a motion that keeps the block inside the domain (" +
+                   box(c.domain_min, c.domain_max, d) + ")",
+               inputs);
+      }
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (block_ok[j] && overlap(b, c.blocks[j], d, tol)) {

@@ -23,11 +23,23 @@ struct Material {
 };
 
 // Axis-aligned block of one moving material, filled on the lattice of spacing l0 with particle
-// centres at min + (i + 1/2) l0 (so the block's faces are at min and max).
+// centres at min + (i + 1/2) l0 (so the block's faces are at min and max); or, with a motion, a
+// gate of wall particles.
+// Prescribed motion of a wall block (a gate): it moves with `velocity` during the steps that
+// start in [start, stop), and is at rest otherwise.
+struct Motion {
+  bool enabled = false;
+  std::array<double, 3> velocity{};  // m/s
+  double start = 0.0;                // s
+  double stop = 0.0;                 // s
+  bool operator==(const Motion&) const = default;
+};
+
 struct Block {
   std::string material;
   std::array<double, 3> min{};  // m (z ignored in 2D)
   std::array<double, 3> max{};  // m
+  Motion motion;                // wall blocks only
 
   bool operator==(const Block&) const = default;
 };
@@ -58,15 +70,16 @@ enum class Strip { Sharp, Hat };  // overburden strip: |dx| < a l0, or a hat of 
 enum class FrictionStage { Predicted, PredictedWithoutGravity, PredictedWithPressure, Corrected };
 // Normal load of a pair from the overburden: the paper's average of the two particles' p_h
 // (eq. 8), or the load the pair's upper particle carries (its p_h plus its own weight).
-enum class PairLoad { Average, Upper };
+enum class PairLoad { Average, Upper, Isotropic, Pressure };
 
 struct Friction {
   Strip strip = Strip::Hat;
   double strip_half_width = 0.65;  // -, a (times l0) of the sharp strip (paper: 0.65)
   bool inertia = false;            // include the relative-inertia load of eq. 6
-  FrictionStage stage = FrictionStage::Predicted;  // on u*, on u* less gravity, or on u^{n+1}
+  FrictionStage stage = FrictionStage::Corrected;  // on u*, on u* less gravity, or on u^{n+1}
   int iterations = 20;                             // projected Gauss-Seidel sweeps per step
-  PairLoad pair_load = PairLoad::Upper;
+  PairLoad pair_load = PairLoad::Isotropic;
+  double contact_distance = 1.5;  // -, times l0: pairs closer than this carry weight (contacts)
   bool operator==(const Friction&) const = default;
 };
 

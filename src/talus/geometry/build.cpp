@@ -12,16 +12,17 @@ namespace {
 int cells(double a, double b, double l0) {
   return static_cast<int>(std::lround((b - a) / l0));
 }
-}  // namespace
 
-double count_particles(const config::Case& c) {
+double block_count(const config::Case& c, const config::Block& b) {
+  double n = 1.0;
+  for (int k = 0; k < c.dimension; ++k)
+    n *= std::max(0.0, std::round((b.max[k] - b.min[k]) / c.l0));
+  return n;
+}
+
+double tank_count(const config::Case& c) {
   const int d = c.dimension;
   double total = 0.0;
-  for (const auto& b : c.blocks) {
-    double n = 1.0;
-    for (int k = 0; k < d; ++k) n *= std::max(0.0, std::round((b.max[k] - b.min[k]) / c.l0));
-    total += n;
-  }
   for (const auto& t : c.tanks) {
     const double layers = t.wall_layers + t.dummy_layers;
     double outer = 1.0, inner = 1.0;
@@ -33,6 +34,24 @@ double count_particles(const config::Case& c) {
     total += outer - inner;
   }
   return total;
+}
+}  // namespace
+
+double count_particles(const config::Case& c) {
+  double total = tank_count(c);
+  for (const auto& b : c.blocks) total += block_count(c, b);
+  return total;
+}
+
+std::vector<std::array<std::int64_t, 2>> block_id_ranges(const config::Case& c) {
+  std::vector<std::array<std::int64_t, 2>> out;
+  auto first = static_cast<std::int64_t>(tank_count(c));
+  for (const auto& b : c.blocks) {
+    const auto last = first + static_cast<std::int64_t>(block_count(c, b));
+    out.push_back({first, last});
+    first = last;
+  }
+  return out;
 }
 
 template <int D>

@@ -1,5 +1,9 @@
 #pragma once
 // Particles of a case: blocks of moving material on the lattice, tanks of wall + dummy layers.
+#include <array>
+#include <cstdint>
+#include <vector>
+
 #include "talus/config/case.hpp"
 #include "talus/particles/particle_set.hpp"
 
@@ -19,5 +23,9 @@ double count_particles(const config::Case& c);
 
 template <int D>
 ParticleSet<D> build_particles(const config::Case& c);
+
+// Ids [first, last) of the particles of each block, as build_particles numbers them (tanks
+// first, then the blocks in order).
+std::vector<std::array<std::int64_t, 2>> block_id_ranges(const config::Case& c);
 
 }  // namespace talus::geometry

@@ -81,7 +81,8 @@ struct Words<config::FrictionStage> {
 
 template <>
 struct Words<config::PairLoad> {
-  static constexpr std::array values{config::PairLoad::Upper, config::PairLoad::Average};
+  static constexpr std::array values{config::PairLoad::Upper, config::PairLoad::Average,
+                                     config::PairLoad::Isotropic, config::PairLoad::Pressure};
 };
 
 template <class E>
@@ -794,6 +795,13 @@ Case read_document(Context& cx, const YAML::Node& root, const std::string& text,
       m.required("material", b.material);
       m.required("min", b.min);
       m.required("max", b.max);
+      b.motion.enabled = m.has("motion");
+      MapReader mo(m, "motion", Need::Optional);
+      if (b.motion.enabled) {
+        mo.required("velocity", b.motion.velocity);
+        mo.optional("start", b.motion.start);
+        mo.required("stop", b.motion.stop);
+      }
       c.blocks.push_back(b);
     });
   }
@@ -810,6 +818,7 @@ Case read_document(Context& cx, const YAML::Node& root, const std::string& text,
     f.optional("stage", fr.stage);
     f.optional("iterations", fr.iterations);
     f.optional("pair_load", fr.pair_load);
+    f.optional("contact_distance", fr.contact_distance);
   }
   {
     // Present = enabled, also when left empty (`settle:` with nothing: the defaults).
@@ -1113,6 +1122,12 @@ std::string resolved_yaml(const config::Case& c) {
     line(4, "- material", text(b.material));
     line(6, "min", text(b.min, d));
     line(6, "max", text(b.max, d));
+    if (b.motion.enabled) {
+      line(6, "motion", "");
+      line(8, "velocity", text(b.motion.velocity, d));
+      line(8, "start", text(b.motion.start));
+      line(8, "stop", text(b.motion.stop));
+    }
   }
   line(0, "numerics", "");
   for (const auto& k : kNumericsKeys) {
@@ -1135,6 +1150,7 @@ std::string resolved_yaml(const config::Case& c) {
   line(4, "stage", text(fr.stage));
   line(4, "iterations", text(fr.iterations));
   line(4, "pair_load", text(fr.pair_load));
+  line(4, "contact_distance", text(fr.contact_distance));
   if (c.settle.enabled) {
     line(0, "settle", "");
     line(2, "max_speed", text(c.settle.max_speed));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "talus/core/parallel.hpp"
@@ -117,27 +118,58 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
                                   const std::vector<Real>& p_h, const std::vector<Vec<D>>* acc,
                                   const std::vector<Vec<D>>* pressure_acc, const Vec<D>& gravity,
                                   const FrictionParams& par, Real dt, std::vector<Vec<D>>& x,
-                                  std::vector<Vec<D>>& u) {
+                                  std::vector<Vec<D>>& u, const std::vector<Real>* pressure) {
   FrictionReport rep;
   const Index n = static_cast<Index>(x.size());
   const Real g = gravity.norm();
   const Vec<D> up = g > 0 ? Vec<D>(-gravity / g) : Vec<D>::Unit(D - 1);
   const Real flat = 1e-6;  // |sin(theta)| below this: a horizontal pair, carries no weight
+  // Only contacts (pairs closer than contact_distance l0) carry weight: a particle's load goes
+  // to its nearest supports, not also to the particles two rows down, which would count the
+  // weight of a row twice (once through the row below it, once directly).
+  const Real contact2 = std::pow(par.options.contact_distance * par.l0, 2);
 
-  // S_i: sum of sin^2(theta) over the solid/wall neighbours below solid particle i.
+  const auto mode = par.options.pair_load;
+  const bool isotropic = mode == config::PairLoad::Isotropic || mode == config::PairLoad::Pressure;
+  // S_i: sum of sin^2(theta) (sin(theta) for the isotropic loads) over the solid/wall contacts
+  // below solid particle i.
   support_.assign(static_cast<size_t>(n), 0.0);
   par::for_each(n, [&](Index i) {
     if (kind[i] != Kind::Solid) return;
     Real s = 0.0;
     for (Index k = nl.begin(i); k < nl.end(i); ++k) {
       const Index j = nl.index[k];
-      if (!takes_friction(kind[j])) continue;
+      if (!takes_friction(kind[j]) || nl.r2[k] >= contact2) continue;
       const Vec<D> r = x[j] - x[i];
       const Real sn = r.dot(up) / std::sqrt(nl.r2[k]);
-      if (sn < -flat) s += sn * sn;  // j below i
+      if (sn < -flat) s += isotropic ? -sn : sn * sn;  // j below i
     }
     support_[i] = s;
   });
+  if (isotropic) {
+    stress_.assign(static_cast<size_t>(n), 0.0);
+    if (mode == config::PairLoad::Pressure) {
+      if (!pressure || pressure->size() != static_cast<size_t>(n))
+        throw std::logic_error("Friction::apply: pair_load pressure needs the pressure field");
+      // S on the lattice: the contacts below a particle of a perfect lattice, gravity along -z.
+      Real s_lat = 0.0;
+      const int m = static_cast<int>(std::ceil(par.options.contact_distance));
+      for (int a = -m; a <= m; ++a)
+        for (int b = -m; b <= m; ++b)
+          for (int c = (D == 3 ? -m : 0); c <= (D == 3 ? m : 0); ++c) {
+            const Real dz = D == 3 ? c : b;
+            const Real r2 = a * a + b * b + (D == 3 ? c * c : 0);
+            if (dz < 0 && r2 * par.l0 * par.l0 < contact2) s_lat += -dz / std::sqrt(r2);
+          }
+      for (Index i = 0; i < n; ++i)
+        if (takes_friction(kind[i]))
+          stress_[i] = std::max<Real>((*pressure)[i], 0) / (par.l0 * s_lat);
+    } else {
+      for (Index i = 0; i < n; ++i)
+        if (kind[i] == Kind::Solid && support_[i] > 0)
+          stress_[i] = (p_h[i] + rho[i] * g) / support_[i];
+    }
+  }
 
   pairs_.clear();
   for (Index i = 0; i < n; ++i) {
@@ -150,7 +182,17 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
       const Vec<D> nij = (x[j] - x[i]) / r;
       const Real sn = nij.dot(up);
       Real load = 0.0;
-      if (std::abs(sn) > flat) {
+      if (isotropic) {
+        if (nl.r2[k] < contact2) {
+          // Solid-solid: the mean of the two; solid-wall: the solid's (a wall has no weight of
+          // its own), except with the pressure, which walls carry too.
+          const bool both = kind[i] == Kind::Solid && kind[j] == Kind::Solid;
+          if (both || mode == config::PairLoad::Pressure)
+            load = 0.5 * (stress_[i] + stress_[j]);
+          else
+            load = kind[i] == Kind::Solid ? stress_[i] : stress_[j];
+        }
+      } else if (std::abs(sn) > flat && nl.r2[k] < contact2) {
         const Index upper = sn > 0 ? j : i;  // the particle carried by this pair
         const Real s = support_[upper];
         if (kind[upper] == Kind::Solid && s > 0) {
@@ -165,7 +207,11 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
         load += std::max<Real>(0.0, press);
       }
       if (load <= 0.0) continue;
-      const Real mu_ij = 0.5 * (mu[i] + mu[j]);
+      // Solid-solid: the mean of the two; solid-wall: the wall's coefficient (the wall
+      // material's, or the solid's when the wall gives none).
+      const Real mu_ij = kind[i] == Kind::Wall   ? mu[i]
+                         : kind[j] == Kind::Wall ? mu[j]
+                                                 : 0.5 * (mu[i] + mu[j]);
       if (mu_ij <= 0.0) continue;
       Pair p;
       p.i = i;

@@ -12,6 +12,13 @@
 // floor tilted by beta starts to slide at tan(beta) = mu (the pair loads of a particle add up to
 // its weight, and the horizontal share of each pair is sin(theta)).
 //
+// pair_load isotropic / pressure: every contact (also side by side) carries the same normal load
+// N_ij = (s_i + s_j)/2, with s_i = W_i / sum over the contacts below i of sin(theta) (isotropic:
+// the overburden; on a floor the loads of the supports again add up to the weight) or
+// s_i = max(P_i, 0) / (l0 S_lattice) (pressure: the PPE pressure as the contact stress; S_lattice
+// is that sum on the initial lattice). Side-by-side contacts then resist shear on vertical
+// planes too, as an isotropic-pressure Coulomb material does.
+//
 // Static limit: the friction acts as velocity-level pair impulses J_ij (momentum per volume)
 // along the relative tangential velocity, found by projected Gauss-Seidel sweeps: each sweep
 // adds the impulse that stops the pair's relative tangential sliding, and the accumulated
@@ -56,7 +63,7 @@ class Friction {
                        const std::vector<Real>& p_h, const std::vector<Vec<D>>* acc,
                        const std::vector<Vec<D>>* pressure_acc, const Vec<D>& gravity,
                        const FrictionParams& par, Real dt, std::vector<Vec<D>>& x,
-                       std::vector<Vec<D>>& u);
+                       std::vector<Vec<D>>& u, const std::vector<Real>* pressure = nullptr);
 
  private:
   struct Pair {
@@ -68,6 +75,7 @@ class Friction {
   };
   std::vector<Pair> pairs_;
   std::vector<Real> support_;  // S_i
+  std::vector<Real> stress_;   // isotropic contact load of each particle, N/m^3
 };
 
 // sin(theta_ij): |r_ij . up| / |r_ij|, the angle of the line i-j from the horizontal.

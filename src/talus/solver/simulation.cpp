@@ -24,6 +24,15 @@ template <int D>
 Simulation<D>::Simulation(const config::Case& c) : case_cfg_(c) {
   if (c.dimension != D) throw std::logic_error("Simulation: dimension mismatch");
   ps_ = geometry::build_particles<D>(c);
+  {
+    const auto ranges = geometry::block_id_ranges(c);
+    for (size_t b = 0; b < c.blocks.size(); ++b) {
+      if (!c.blocks[b].motion.enabled) continue;
+      gate_of_id_.resize(static_cast<size_t>(ps_.size()), -1);
+      for (auto id = ranges[b][0]; id < ranges[b][1]; ++id)
+        gate_of_id_[static_cast<size_t>(id)] = static_cast<int>(b);
+    }
+  }
   re_ = c.numerics.re_over_l0 * c.l0;
   derived_.re = re_;
   derived_.ref = kernel::lattice_reference<D>(c.l0, re_);
@@ -74,6 +83,20 @@ void Simulation<D>::refresh_material_arrays() {
   }
 }
 
+// Gate particles take their block's velocity for the step that starts at time_ (zero outside
+// [start, stop)); the predictor moves them with it.
+template <int D>
+void Simulation<D>::set_gate_velocities() {
+  if (gate_of_id_.empty()) return;
+  par::for_each(ps_.size(), [&](Index i) {
+    const int b = gate_of_id_[static_cast<size_t>(ps_.id[i])];
+    if (b < 0) return;
+    const auto& mo = case_cfg_.blocks[static_cast<size_t>(b)].motion;
+    const bool on = time_ >= mo.start && time_ < mo.stop;
+    for (int d = 0; d < D; ++d) ps_.u[i][d] = on ? mo.velocity[static_cast<size_t>(d)] : 0.0;
+  });
+}
+
 template <int D>
 Real Simulation<D>::choose_dt(Real max_speed) const {
   const auto& num = case_cfg_.numerics;
@@ -110,7 +133,7 @@ void Simulation<D>::apply_friction(StepReport& rep, Real dt) {
   models::Friction<D>::overburden(ps_.x, ps_.kind, rho_, gravity_, fp, p_h_);
   const auto fr =
       friction_.apply(nl_, ps_.kind, rho_, mu_, p_h_, accel_prev_.empty() ? nullptr : &accel_prev_,
-                      &pressure_acc_, gravity_, fp, dt, ps_.x, ps_.u);
+                      &pressure_acc_, gravity_, fp, dt, ps_.x, ps_.u, &ps_.p);
   rep.friction_pairs = fr.pairs;
   rep.friction_sliding = fr.limited;
   times_.friction += since(t0);
@@ -145,9 +168,15 @@ StepReport Simulation<D>::advance(Real until) {
   acc_.assign(static_cast<size_t>(n), Vec<D>::Zero());
   models::Viscosity<D>::add(s, ps_.kind, ps_.u, nu_, case_cfg_.numerics.stabilising_viscosity,
                             acc_);
-  // 3. Predictor u* = u + dt a, x* = x + dt u* (moving particles only).
+  // 3. Predictor u* = u + dt a, x* = x + dt u* (moving particles only; gates move with their
+  // prescribed velocity).
+  set_gate_velocities();
   par::for_each(n, [&](Index i) {
-    if (!is_moving(ps_.kind[i])) return;
+    if (!is_moving(ps_.kind[i])) {
+      if (!gate_of_id_.empty() && gate_of_id_[static_cast<size_t>(ps_.id[i])] >= 0)
+        ps_.x[i] += dt * ps_.u[i];
+      return;
+    }
     ps_.u[i] += dt * (acc_[i] + gravity_);
     ps_.x[i] += dt * ps_.u[i];
   });

@@ -101,6 +101,10 @@ class Simulation {
   std::vector<Vec<D>> u_prev_, accel_prev_, pressure_acc_;
   models::Friction<D> friction_;
   bool has_solids_ = false;
+  // Gates (wall blocks with a prescribed motion): the block index of each particle id, -1 for
+  // none; empty when the case has no gate.
+  std::vector<int> gate_of_id_;
+  void set_gate_velocities();
   std::vector<Index> offenders_;
   int courant_over_ = 0;
   std::vector<Real> n_start_;

@@ -716,6 +716,34 @@ geometry:
   EXPECT_EQ(round_trip(d3), d3) << resolved_yaml(d3);
 }
 
+// A gate: a wall block with a motion is read, printed in the resolved case and read back.
+TEST(CaseReader, GateMotionIsReadAndRoundTrips) {
+  const Case g = parse_case_string(R"(dimension: 2
+particle_spacing: 0.01
+domain: {min: [-0.05, -0.05], max: [1, 1]}
+time: {end: 1, output_interval: 0.1}
+materials:
+  - {name: soil, kind: solid, density: 1000, friction_coefficient: 0.4}
+  - {name: gate, kind: wall, friction_coefficient: 0}
+geometry:
+  blocks:
+    - {material: soil, min: [0, 0], max: [0.1, 0.1]}
+    - material: gate
+      min: [0.1, 0]
+      max: [0.13, 0.12]
+      motion: {velocity: [0, 0.05], start: 0.25, stop: 2}
+)",
+                                   "gate.yaml");
+  ASSERT_EQ(g.blocks.size(), 2u);
+  EXPECT_FALSE(g.blocks[0].motion.enabled);
+  const auto& m = g.blocks[1].motion;
+  EXPECT_TRUE(m.enabled);
+  EXPECT_DOUBLE_EQ(m.velocity[1], 0.05);
+  EXPECT_DOUBLE_EQ(m.start, 0.25);
+  EXPECT_DOUBLE_EQ(m.stop, 2.0);
+  EXPECT_EQ(round_trip(g), g) << resolved_yaml(g);
+}
+
 TEST(CaseReader, ResolvedYamlFillsEveryDefault) {
   const std::string y = resolved_yaml(parse_case_string(kValid, "case.yaml"));
   for (const std::string line : {"name: fluid2\n",
@@ -736,9 +764,10 @@ TEST(CaseReader, ResolvedYamlFillsEveryDefault) {
                                  "    strip: hat\n",
                                  "    strip_half_width: 0.65\n",
                                  "    inertia: false\n",
-                                 "    stage: predicted\n",
+                                 "    stage: corrected\n",
                                  "    iterations: 20\n",
-                                 "    pair_load: upper\n"}) {
+                                 "    pair_load: isotropic\n",
+                                 "    contact_distance: 1.5\n"}) {
     EXPECT_NE(y.find(line), std::string::npos) << "missing '" << line << "' in\n" << y;
   }
   EXPECT_EQ(y.find("dt_fixed"), std::string::npos) << y;  // unset optional, no default
@@ -762,6 +791,7 @@ TEST(CaseReader, ReadsEveryFrictionKey) {
     stage: predicted-without-gravity
     iterations: 7
     pair_load: average
+    contact_distance: 1.2
 )",
                                    "case.yaml");
   using namespace talus::config;
@@ -771,6 +801,7 @@ TEST(CaseReader, ReadsEveryFrictionKey) {
   EXPECT_EQ(c.numerics.friction.stage, FrictionStage::PredictedWithoutGravity);
   EXPECT_EQ(c.numerics.friction.iterations, 7);
   EXPECT_EQ(c.numerics.friction.pair_load, PairLoad::Average);
+  EXPECT_DOUBLE_EQ(c.numerics.friction.contact_distance, 1.2);
   // Everything else in numerics keeps its default.
   Numerics expected;
   expected.friction = c.numerics.friction;
