@@ -19,6 +19,25 @@ increasing() { awk -F, 'NR > 1 { if ($1 + 0 <= prev && NR > 2) bad = 1; prev = $
 check "series.csv times strictly increasing" "increasing $tmp/a/series.csv"
 pvd_times() { grep -o 'timestep="[^"]*"' "$1/particles.pvd" | cut -d'"' -f2 | awk 'NR > 1 && $1 + 0 <= prev { bad = 1 } { prev = $1 + 0 } END { exit bad }'; }
 check "particles.pvd times strictly increasing" "pvd_times $tmp/a"
+# The interval from the case (time.checkpoint_every, steps), and the command line winning over it.
+ck() { ls "$1"/checkpoints/ 2>/dev/null | tr '\n' ' '; }
+"$talus" run "$case_file" --out "$tmp/k" --force -q --max-steps 60 -j 1 --set time.checkpoint_every=25
+check "time.checkpoint_every=25: checkpoints at 50 and the end (60), got: $(ck "$tmp/k")" \
+  "[ \"\$(ck $tmp/k)\" = 'checkpoint_000000050.bin checkpoint_000000060.bin ' ]"
+check "time.checkpoint_every is in case.resolved.yaml" "grep -q '^  checkpoint_every: 25$' $tmp/k/case.resolved.yaml"
+"$talus" run "$case_file" --out "$tmp/k" -q --max-steps 80 --restart -j 1 --set time.checkpoint_every=25
+check "a restart keeps the case's interval (75 and the end, 80), got: $(ck "$tmp/k")" \
+  "[ \"\$(ck $tmp/k)\" = 'checkpoint_000000075.bin checkpoint_000000080.bin ' ]"
+"$talus" run "$case_file" --out "$tmp/k2" --force -q --max-steps 50 -j 1 --set time.checkpoint_every=25 \
+  --checkpoint-every 20
+check "--checkpoint-every 20 wins over the case's 25 (40 and the end, 50), got: $(ck "$tmp/k2")" \
+  "[ \"\$(ck $tmp/k2)\" = 'checkpoint_000000040.bin checkpoint_000000050.bin ' ]"
+check "the command line's interval is in case.resolved.yaml" "grep -q '^  checkpoint_every: 20$' $tmp/k2/case.resolved.yaml"
+"$talus" run "$case_file" --out "$tmp/k3" --force -q --max-steps 30 -j 1 --set time.checkpoint_every=10 \
+  --checkpoint-every 0
+check "--checkpoint-every 0 turns the case's checkpoints off" "[ ! -e $tmp/k3/checkpoints ] && [ -f $tmp/k3/run.json ]"
+"$talus" run "$case_file" --out "$tmp/k4" --force -q --max-steps 3 -j 1 --checkpoint-every -5 2> "$tmp/k4.err"
+check "--checkpoint-every -5 is a usage error (exit 1)" "[ $? -eq 1 ] && grep -qi 'checkpoint-every' $tmp/k4.err"
 # A corrupted newest checkpoint is skipped with a warning naming it; with none valid, exit 3.
 cp -r "$tmp/a" "$tmp/c"
 for f in "$tmp"/c/checkpoints/*.bin; do printf 'garbage' > "$f"; done

@@ -19,7 +19,7 @@ struct RunOptions {
   std::optional<long> max_steps;
   bool force = false;
   bool restart = false;                  // continue from the newest valid checkpoint in out_dir
-  std::optional<long> checkpoint_every;  // steps between checkpoints
+  std::optional<long> checkpoint_every;  // steps between checkpoints (wins over the case; 0: off)
   bool quiet = false;
   int threads = 0;  // 0: OMP_NUM_THREADS or all cores
   std::string command_line;

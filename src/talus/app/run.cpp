@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -124,21 +126,42 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   std::string failure;
   double quiet_since = -1.0;  // settle: time since which the solids have been below the threshold
   bool settled = false;
+  // Trouble the case asked to be warned about (numerics.on_*: warn): the first of each kind is
+  // printed and kept in run.json with its full message; every one is counted (run.json
+  // warning_counts, carried through checkpoints), and a kind that came again gets a summary
+  // line at the end.
+  struct Tally {
+    const char* key;
+    const char* what;
+    long count = 0;
+    bool shown = false;  // printed by this process
+    long last_step = 0;
+    double last_time = 0.0;
+  };
+  std::array<Tally, 3> tally{{{"lost_particles", "particles left the domain beyond the limit"},
+                              {"ppe_failure", "the pressure solve did not converge"},
+                              {"courant_violation", "the Courant number stayed above 1"}}};
+  std::vector<std::string> warnings;
+  const std::optional<long> checkpoint_every = c.output.checkpoint_every;
   // The driver's counters travel in the checkpoint, so a restarted run writes the same frames.
   auto checkpoint = [&]() {
     SimState<D> st = sim.state();
     st.driver = {static_cast<double>(frame),           static_cast<double>(next_frame),
                  static_cast<double>(ppe_iters_since), static_cast<double>(steps_since),
                  static_cast<double>(total_iters),     quiet_since};
+    for (const auto& t : tally) st.driver.push_back(static_cast<double>(t.count));
     return io::write_checkpoint<D>(dir, st);
   };
-  if (restored && restored->driver.size() == 6) {
+  // Checkpoints of older versions carry 6 driver values (no warning counts).
+  if (restored && (restored->driver.size() == 6 || restored->driver.size() == 6 + tally.size())) {
     frame = static_cast<int>(restored->driver[0]);
     next_frame = static_cast<long>(restored->driver[1]);
     ppe_iters_since = static_cast<long>(restored->driver[2]);
     steps_since = static_cast<long>(restored->driver[3]);
     total_iters = static_cast<long>(restored->driver[4]);
     quiet_since = restored->driver[5];
+    for (size_t k = 0; k + 6 < restored->driver.size(); ++k)
+      tally[k].count = static_cast<long>(restored->driver[6 + k]);
   } else {
     write_output();
   }
@@ -146,8 +169,6 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   int stop_signal = 0;
-  bool warned_lost = false;
-  std::vector<std::string> warnings;
   try {
     while (sim.time() < end - 1e-12 * end) {
       if (c.max_steps && sim.steps() >= *c.max_steps) break;
@@ -173,14 +194,19 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
           break;
         }
       }
-      if (rep.lost > 0 && !warned_lost && sim.lost_total() > c.numerics.max_lost_particles) {
-        warned_lost = true;  // on_lost_particles: warn (stop would have thrown)
-        warnings.push_back(fmt::format("{} particles left the domain by t = {} s (limit {})",
-                                       sim.lost_total(), sim.time(),
-                                       c.numerics.max_lost_particles));
-        fmt::print(stderr, "{}talus: warning: {}\n", tty ? "\n" : "", warnings.back());
+      for (const auto& w : rep.warnings) {
+        auto t = std::find_if(tally.begin(), tally.end(),
+                              [&](const Tally& x) { return w.key == x.key; });
+        if (t == tally.end()) throw std::logic_error("run: unknown warning kind " + w.key);
+        ++t->count;
+        t->last_step = sim.steps();
+        t->last_time = sim.time();
+        if (t->shown) continue;
+        t->shown = true;
+        warnings.push_back(w.message);
+        fmt::print(stderr, "{}talus: warning: {}\n", tty ? "\n" : "", w.message);
       }
-      if (opt.checkpoint_every && sim.steps() % *opt.checkpoint_every == 0) checkpoint();
+      if (checkpoint_every && sim.steps() % *checkpoint_every == 0) checkpoint();
       if ((stop_signal = g_stop_signal.load()) != 0) {
         const auto path = checkpoint();
         if (tty) fmt::print(stderr, "\n");
@@ -205,23 +231,46 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
     // state, and with a checkpoint when checkpoints are on.
     if (!settled && (pvd.entries().empty() || pvd.entries().back().first < sim.time()))
       write_output();
-    if (opt.checkpoint_every && !stop_signal) checkpoint();
+    if (checkpoint_every && !stop_signal) checkpoint();
   } catch (const NumericalError& e) {
     failure = e.what();
     exit_code = Numerical;
     // The state the failing step left is not a frame of the series (the PVD keeps its good
     // frames); it is written beside it, with the particles the error names.
-    io::write_vtu<D>(dir + "/failure_state.vtu", sim.particles(), sim.time());
-    failure += fmt::format("\n  state at the failure: {}/failure_state.vtu", dir);
-    if (!pvd.entries().empty())
-      failure += fmt::format("; last good frame: {}/{} (t = {} s)", dir,
-                             pvd.entries().back().second, pvd.entries().back().first);
-    if (!sim.offenders().empty()) {
-      io::write_vtu<D>(dir + "/failure_particles.vtu", sim.particles(), sim.time(),
-                       &sim.offenders());
-      failure += fmt::format("\n  the {} particles concerned: {}/failure_particles.vtu",
-                             sim.offenders().size(), dir);
+    try {
+      io::write_vtu<D>(dir + "/failure_state.vtu", sim.particles(), sim.time());
+      failure += fmt::format("\n  state at the failure: {}/failure_state.vtu", dir);
+      if (!pvd.entries().empty())
+        failure += fmt::format("; last good frame: {}/{} (t = {} s)", dir,
+                               pvd.entries().back().second, pvd.entries().back().first);
+      if (!sim.offenders().empty()) {
+        io::ExtraScalars extra;
+        if (!sim.offender_value_name().empty())
+          extra.emplace_back(sim.offender_value_name(), &sim.offender_values());
+        io::write_vtu<D>(dir + "/failure_particles.vtu", sim.particles(), sim.time(),
+                         &sim.offenders(), extra);
+        failure += fmt::format("\n  the {} particles concerned: {}/failure_particles.vtu",
+                               sim.offenders().size(), dir);
+      }
+    } catch (const IoError& io) {
+      failure += fmt::format("\n  the failure state could not be written: {}", io.what());
     }
+  } catch (const IoError& e) {
+    // A full disk or a folder gone read-only: the files written before are complete (every
+    // write is atomic or a whole appended line); say which, and stop with exit code 3.
+    failure = e.what();
+    exit_code = IoFailure;
+    if (!pvd.entries().empty())
+      failure += fmt::format("\n  the last complete frame: {}/{} (t = {} s)", dir,
+                             pvd.entries().back().second, pvd.entries().back().first);
+  }
+  for (const auto& t : tally) {
+    if (t.count < 2 || !t.shown) continue;
+    warnings.push_back(
+        fmt::format("{} in {} steps in all (the first is shown above), the last at "
+                    "step {}, t = {} s",
+                    t.what, t.count, t.last_step, t.last_time));
+    fmt::print(stderr, "{}talus: warning: {}\n", tty ? "\n" : "", warnings.back());
   }
   if (tty) fmt::print(stderr, "\n");
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
@@ -265,14 +314,21 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   if (opt.restart) run.set("restarted", true);
   run["warnings"] = io::Json::array();
   for (const auto& w : warnings) run["warnings"].push(w);
+  run["warning_counts"] = io::Json::object();
+  for (const auto& t : tally) run["warning_counts"].set(t.key, t.count);
   if (!failure.empty()) run.set("failure", failure);
-  io::write_file_atomic(dir + "/run.json", run.dump() + "\n");
-
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  try {
+    io::write_file_atomic(dir + "/run.json", run.dump() + "\n");
+  } catch (const IoError& e) {
+    if (failure.empty()) throw;  // the only failure: main reports it (exit 3)
+    failure += fmt::format("\n  run.json could not be written either: {}", e.what());
+  }
+
   if (stop_signal) return 128 + stop_signal;
   if (!failure.empty()) {
-    fmt::print(stderr, "talus: error: {}\n", failure);
+    fmt::print(stderr, "talus: {}error: {}\n", exit_code == IoFailure ? "I/O " : "", failure);
     return exit_code;
   }
   if (!opt.quiet) {
@@ -296,6 +352,9 @@ int run(const RunOptions& opt) {
   if (opt.end_time) c.end_time = *opt.end_time;
   if (opt.output_interval) c.output.interval = *opt.output_interval;
   if (opt.max_steps) c.max_steps = *opt.max_steps;
+  if (opt.checkpoint_every)  // the command line wins over the case; 0 turns checkpoints off
+    c.output.checkpoint_every =
+        *opt.checkpoint_every > 0 ? opt.checkpoint_every : std::optional<long>();
   if (opt.threads > 0) par::set_threads(opt.threads);
 
   std::error_code ec;

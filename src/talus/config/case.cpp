@@ -512,6 +512,10 @@ std::vector<Issue> validate(const Case& c) {
   if (c.max_steps && *c.max_steps < 1) {
     ck.add("time.max_steps", std::to_string(*c.max_steps), "an integer >= 1");
   }
+  if (c.output.checkpoint_every && *c.output.checkpoint_every < 1) {
+    ck.add("time.checkpoint_every", std::to_string(*c.output.checkpoint_every),
+           "an integer >= 1 (steps)");
+  }
 
   check_materials(c, ck);
   check_geometry(c, dim_ok, domain_ok, ck);

@@ -104,15 +104,18 @@ struct Numerics {
       Preconditioner::IncompleteCholesky;  // IC(0): 34 vs 147 it (fluid2)
   double ppe_tolerance = 1.0e-8;           // -, relative residual |r|/|b|
   int ppe_max_iterations = 2000;
-  int max_lost_particles = 0;                     // moving particles that may leave the domain
-  OnTrouble on_lost_particles = OnTrouble::Stop;  // beyond that: stop (exit 4) or warn
+  OnTrouble on_ppe_failure = OnTrouble::Stop;        // not converged at the cap: stop or warn
+  OnTrouble on_courant_violation = OnTrouble::Stop;  // dt_fixed above Courant 1, 10 steps
+  int max_lost_particles = 0;                        // moving particles that may leave the domain
+  OnTrouble on_lost_particles = OnTrouble::Stop;     // beyond that: stop (exit 4) or warn
   Friction friction;
 
   bool operator==(const Numerics&) const = default;
 };
 
 struct Output {
-  double interval = 0.05;  // s of simulated time between VTU frames
+  double interval = 0.05;                // s of simulated time between VTU frames
+  std::optional<long> checkpoint_every;  // steps between checkpoints (none: no checkpoints)
 
   bool operator==(const Output&) const = default;
 };

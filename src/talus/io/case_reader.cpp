@@ -636,6 +636,8 @@ const NumericsKey kNumericsKeys[] = {
     {"preconditioner", &Numerics::preconditioner},
     {"ppe_tolerance", &Numerics::ppe_tolerance},
     {"ppe_max_iterations", &Numerics::ppe_max_iterations},
+    {"on_ppe_failure", &Numerics::on_ppe_failure},
+    {"on_courant_violation", &Numerics::on_courant_violation},
     {"max_lost_particles", &Numerics::max_lost_particles},
     {"on_lost_particles", &Numerics::on_lost_particles},
 };
@@ -775,6 +777,7 @@ Case read_document(Context& cx, const YAML::Node& root, const std::string& text,
     t.required("end", c.end_time, " (s)");
     t.required("output_interval", c.output.interval, " (s)");
     t.optional("max_steps", c.max_steps);
+    t.optional("checkpoint_every", c.output.checkpoint_every);
   }
   top.each("materials", Need::Required, "materials",
            [&](MapReader& m, std::size_t) { c.materials.push_back(read_material(m, cx)); });
@@ -1088,6 +1091,7 @@ std::string resolved_yaml(const config::Case& c) {
   line(2, "end", text(c.end_time));
   line(2, "output_interval", text(c.output.interval));
   if (c.max_steps) line(2, "max_steps", text(*c.max_steps));
+  if (c.output.checkpoint_every) line(2, "checkpoint_every", text(*c.output.checkpoint_every));
   line(0, "materials", c.materials.empty() ? "[]" : "");
   for (const auto& m : c.materials) {
     line(2, "- name", text(m.name));

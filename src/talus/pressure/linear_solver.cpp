@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "talus/core/parallel.hpp"
 
@@ -84,6 +85,25 @@ void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vect
     const Real zi = z[i];
     for (Index k = l_offset_[i]; k < l_offset_[i + 1]; ++k) z[l_col_[k]] -= l_val_[k] * zi;
   }
+}
+
+std::vector<std::pair<Index, Real>> largest_residual_rows(const CsrMatrix& a,
+                                                          const std::vector<Real>& b,
+                                                          const std::vector<Real>& x, int count) {
+  std::vector<Real> ax;
+  a.multiply(x, ax);
+  std::vector<std::pair<Index, Real>> rows(static_cast<size_t>(a.n));
+  for (Index i = 0; i < a.n; ++i) rows[static_cast<size_t>(i)] = {i, std::abs(b[i] - ax[i])};
+  // NaN compares false with everything: rank it as +inf so a broken row comes first.
+  auto key = [](Real r) { return std::isfinite(r) ? r : std::numeric_limits<Real>::infinity(); };
+  const auto k = std::min<size_t>(rows.size(), static_cast<size_t>(std::max(count, 0)));
+  std::partial_sort(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(k), rows.end(),
+                    [&](const auto& l, const auto& r) {
+                      return key(l.second) > key(r.second) ||
+                             (key(l.second) == key(r.second) && l.first < r.first);
+                    });
+  rows.resize(k);
+  return rows;
 }
 
 SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>& b,

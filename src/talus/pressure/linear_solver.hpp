@@ -1,6 +1,7 @@
 #pragma once
 // Symmetric positive definite system in compressed rows and a preconditioned conjugate-gradient
 // solver. The matrix of the pressure Poisson equation is built directly in this form.
+#include <utility>
 #include <vector>
 
 #include "talus/config/case.hpp"
@@ -29,6 +30,13 @@ struct SolverOptions {
   int max_iterations = 2000;
   config::Preconditioner preconditioner = config::Preconditioner::Jacobi;
 };
+
+// The rows of A x = b with the largest |b_i - (A x)_i|, largest first, at most `count` of them,
+// each with that residual (a non-finite residual ranks above every finite one). Names the
+// particles of a pressure solve that did not converge.
+std::vector<std::pair<Index, Real>> largest_residual_rows(const CsrMatrix& a,
+                                                          const std::vector<Real>& b,
+                                                          const std::vector<Real>& x, int count);
 
 // Solves A x = b starting from x (warm start). Deterministic for a given thread count.
 class ConjugateGradient {

@@ -1,6 +1,7 @@
 #include "talus/pressure/ppe.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "talus/core/parallel.hpp"
 
@@ -131,6 +132,19 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
   std::fill(p.begin(), p.end(), 0.0);
   par::for_each(m, [&](Index r) { p[particle_of_[r]] = std::max<Real>(0.0, xk_[r]); });
   return rep;
+}
+
+template <int D>
+std::vector<std::pair<Index, Real>> PressureSolver<D>::largest_residuals(int count) const {
+  Real bnorm = 0.0;
+  for (const Real v : b_) bnorm += v * v;
+  bnorm = std::sqrt(bnorm);
+  auto rows = largest_residual_rows(a_, b_, xk_, count);
+  for (auto& [row, r] : rows) {
+    row = particle_of_[row];
+    if (bnorm > 0.0) r /= bnorm;
+  }
+  return rows;
 }
 
 template void detect_free_surface<2>(const ops::Support<2>&, const std::vector<Kind>&,

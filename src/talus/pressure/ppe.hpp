@@ -51,6 +51,12 @@ class PressureSolver {
   // pressure is clamped to 0; Dirichlet and dummy particles get 0.
   PpeReport solve(const PpeInput<D>& in, std::vector<Real>& p);
 
+  // After solve(): the particles whose rows of the system have the largest residual |b - A x|
+  // at the solver's last iterate (before the clamp to P >= 0), largest first, at most `count`,
+  // each with its residual relative to |b| (their squares sum to at most the solve's residual
+  // squared).
+  std::vector<std::pair<Index, Real>> largest_residuals(int count) const;
+
   const CsrMatrix& matrix() const { return a_; }
   const std::vector<Real>& rhs() const { return b_; }
 

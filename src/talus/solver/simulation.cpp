@@ -1,5 +1,6 @@
 #include "talus/solver/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -89,7 +90,7 @@ void Simulation<D>::check_finite(const char* phase) {
   const Real bad = par::max(
       n, [&](Index i) -> Real { return ps_.x[i].allFinite() && ps_.u[i].allFinite() ? 0.0 : 1.0; });
   if (bad == 0.0) return;
-  offenders_.clear();
+  clear_offenders();
   std::ostringstream m;
   m << "non-finite position or velocity after " << phase << " at step " << steps_ + 1
     << ", t = " << time_ << " s; particle ids:";
@@ -101,6 +102,37 @@ void Simulation<D>::check_finite(const char* phase) {
   if (offenders_.size() > 10) m << " ... (" << offenders_.size() << " in all)";
   m << " (likely cause: a time step too large for the viscosity or the pressure)";
   throw NumericalError(m.str());
+}
+
+template <int D>
+void Simulation<D>::clear_offenders() {
+  offenders_.clear();
+  offender_values_.clear();
+  offender_value_name_.clear();
+}
+
+template <int D>
+void Simulation<D>::trouble(config::OnTrouble policy, const char* key, const std::string& message,
+                            StepReport& rep) {
+  if (policy == config::OnTrouble::Stop) throw NumericalError(message);
+  clear_offenders();
+  rep.warnings.push_back({key, message});
+}
+
+template <int D>
+std::string Simulation<D>::describe(const std::vector<Index>& which, bool positions) const {
+  std::ostringstream m;
+  const size_t shown = std::min<size_t>(which.size(), 10);
+  for (size_t k = 0; k < shown; ++k) {
+    const Index i = which[k];
+    m << (k ? ", " : " ") << ps_.id[i];
+    if (!positions) continue;
+    m << " at (";
+    for (int d = 0; d < D; ++d) m << (d ? ", " : "") << ps_.x[i][d];
+    m << ")";
+  }
+  if (which.size() > shown) m << " ... (" << which.size() << " in all)";
+  return m.str();
 }
 
 template <int D>
@@ -123,6 +155,7 @@ StepReport Simulation<D>::advance(Real until) {
   Real dt = dt_;
   if (!num.dt_fixed && until > time_ && time_ + dt > until) dt = until - time_;
   if (dt < num.dt_min) {
+    clear_offenders();
     std::ostringstream m;
     m << "time step " << dt << " s fell below dt_min = " << num.dt_min << " s at step " << steps_
       << ", t = " << time_ << " s (max speed " << last_.max_speed
@@ -188,12 +221,40 @@ StepReport Simulation<D>::advance(Real until) {
   rep.ppe_residual = prep.solve.residual;
   rep.ppe_unknowns = prep.unknowns;
   if (!prep.solve.converged) {
+    // Name the particles whose equations are furthest from satisfied, and guess why.
+    const auto worst = ppe_.largest_residuals(10);
+    clear_offenders();
+    offender_value_name_ = "ppe_row_residual";
+    offender_values_.assign(static_cast<size_t>(n), 0.0);
+    int sparse = 0;
     std::ostringstream m;
     m << "pressure solve did not converge at step " << steps_ + 1 << ", t = " << time_ + dt
       << " s: residual " << prep.solve.residual << " after " << prep.solve.iterations
       << " iterations (cap " << num.ppe_max_iterations << ", tolerance " << num.ppe_tolerance
-      << "); raise numerics.ppe_max_iterations or reduce the time step";
-    throw NumericalError(m.str());
+      << ", " << prep.unknowns << " unknowns); particle ids with the largest residual rows"
+      << " (|b - A x|_i / |b|):";
+    for (const auto& [i, r] : worst) {
+      offenders_.push_back(i);
+      offender_values_[i] = r;
+      if (ps_.n[i] < num.surface_beta * derived_.ref.n0) ++sparse;
+      m << (offenders_.size() > 1 ? ", " : " ") << ps_.id[i] << " ("
+        << config::to_string(ps_.kind[i]) << " at (";
+      for (int d = 0; d < D; ++d) m << (d ? ", " : "") << ps_.x[i][d];
+      m << "): " << r << ")";
+    }
+    if (!std::isfinite(prep.solve.residual)) {
+      m << "; likely cause: the system holds NaN or infinity (a blow-up in the step before); "
+           "reduce the time step";
+    } else if (sparse > 0) {
+      m << "; likely cause: " << sparse << " of these particles have sparse neighbourhoods "
+        << "(n < surface_beta n0) but are not on the free surface, which makes the system "
+        << "ill-conditioned (a splash or particles separating); reduce the time step or check "
+        << "numerics.surface_beta / surface_beta_count";
+    } else {
+      m << "; likely cause: the iteration cap is too low for this system, or the time step too "
+        << "large; raise numerics.ppe_max_iterations or reduce the time step";
+    }
+    trouble(num.on_ppe_failure, "ppe_failure", m.str(), rep);
   }
 
   // 7. Corrector u' = -(dt/rho) <grad P>, minimum-pressure reference (weighted).
@@ -252,22 +313,19 @@ StepReport Simulation<D>::advance(Real until) {
         break;
       }
   }
-  if (lost > 0 && lost_total_ + lost > num.max_lost_particles &&
-      num.on_lost_particles == config::OnTrouble::Stop) {
-    offenders_.clear();
+  if (lost > 0 && lost_total_ + lost > num.max_lost_particles) {
+    clear_offenders();
+    for (Index i = 0; i < n; ++i)
+      if (!keep[i]) offenders_.push_back(i);
     std::ostringstream m;
     m << lost_total_ + lost << " particles have left the domain at step " << steps_
       << ", t = " << time_ << " s (numerics.max_lost_particles = " << num.max_lost_particles
-      << "); ids:";
-    int shown = 0;
-    for (Index i = 0; i < n; ++i)
-      if (!keep[i]) {
-        offenders_.push_back(i);
-        if (shown++ < 10) m << ' ' << ps_.id[i];
-      }
-    m << " (likely cause: a domain too small for the splash, or a blow-up; enlarge domain, or "
-         "raise max_lost_particles / set on_lost_particles: warn)";
-    throw NumericalError(m.str());
+      << "); ids of the " << lost << " of this step:" << describe(offenders_, true)
+      << " (likely cause: a domain too small for the splash, or a blow-up; enlarge the domain"
+      << (num.on_lost_particles == config::OnTrouble::Stop
+              ? ", or raise max_lost_particles / set on_lost_particles: warn)"
+              : ")");
+    trouble(num.on_lost_particles, "lost_particles", m.str(), rep);
   }
   if (lost > 0) {
     ps_.compact(keep);
@@ -285,15 +343,20 @@ StepReport Simulation<D>::advance(Real until) {
   // A fixed step that the flow has outgrown: stop after 10 steps in a row above Courant 1.
   courant_over_ = (num.dt_fixed && rep.courant > 1.0) ? courant_over_ + 1 : 0;
   if (courant_over_ >= 10) {
-    offenders_.clear();
+    clear_offenders();
     for (Index i = 0; i < ps_.size(); ++i)
       if (is_moving(ps_.kind[i]) && ps_.u[i].norm() * dt > case_cfg_.l0) offenders_.push_back(i);
+    std::stable_sort(offenders_.begin(), offenders_.end(), [&](Index a, Index b) {
+      return ps_.u[a].squaredNorm() > ps_.u[b].squaredNorm();  // the fastest first
+    });
     std::ostringstream m;
-    m << "Courant number " << rep.courant << " above 1 for 10 steps in a row at step " << steps_
-      << ", t = " << time_ << " s (fixed dt " << dt << " s, max speed " << vmax << " m/s, "
-      << offenders_.size() << " particles moving more than l0 per step): reduce numerics.dt_fixed "
-      << "or remove it to use the Courant-limited step";
-    throw NumericalError(m.str());
+    m << "Courant number " << rep.courant << " above 1 for " << courant_over_
+      << " steps in a row at step " << steps_ << ", t = " << time_ << " s (fixed dt " << dt
+      << " s, max speed " << vmax << " m/s, " << offenders_.size()
+      << " particles moving more than l0 per step; ids:" << describe(offenders_, true)
+      << "; likely cause: the flow has outgrown the fixed step): reduce numerics.dt_fixed or "
+      << "remove it to use the Courant-limited step";
+    trouble(num.on_courant_violation, "courant_violation", m.str(), rep);
   }
   rep.lost = lost;
   dt_ = choose_dt(vmax);

@@ -38,6 +38,13 @@ struct StepReport {
   Real courant = 0.0;          // max|u| dt / l0
   Index collisions = 0;
   Index lost = 0;  // particles removed this step (left the domain)
+  // Trouble the case asked to be warned about (numerics.on_*: warn) instead of stopping:
+  // key (lost_particles, ppe_failure, courant_violation) and the message the stop would give.
+  struct Warning {
+    std::string key;
+    std::string message;
+  };
+  std::vector<Warning> warnings;
 };
 
 // Wall time spent in each phase, seconds, accumulated over the run.
@@ -65,8 +72,12 @@ class Simulation {
   const PhaseTimes& phase_times() const { return times_; }
   Index lost_total() const { return lost_total_; }
   const StepReport& last() const { return last_; }
-  // Particles (indices) named by the last NumericalError, e.g. those with a NaN velocity.
+  // Particles (indices) named by the last NumericalError, e.g. those with a NaN velocity; and,
+  // when the error has one, a value per particle (size particles().size()) to write beside
+  // them, with its name (e.g. the pressure equation's residual row of a failed solve).
   const std::vector<Index>& offenders() const { return offenders_; }
+  const std::string& offender_value_name() const { return offender_value_name_; }
+  const std::vector<Real>& offender_values() const { return offender_values_; }
 
   // Everything needed to continue this run bit for bit (checkpoints), and its inverse. restore()
   // expects a state of this case (same particles, materials); it throws std::invalid_argument
@@ -84,6 +95,14 @@ class Simulation {
   void apply_friction(StepReport& rep, Real dt);
   // Throws NumericalError naming the particles whose position or velocity is not finite.
   void check_finite(const char* phase);
+  void clear_offenders();
+  // Trouble of a step: throws NumericalError(message) under Stop; under Warn records it in rep
+  // (and forgets the offenders, which name particles only for an error).
+  void trouble(config::OnTrouble policy, const char* key, const std::string& message,
+               StepReport& rep);
+  // The message part naming the particles (indices into ps_) of a failure: up to 10 ids with
+  // their positions, then how many in all.
+  std::string describe(const std::vector<Index>& which, bool positions) const;
   Real choose_dt(Real max_speed) const;
   ops::Support<D> support(const NeighborList& nl) const {
     return ops::Support<D>{ps_.x, nl, re_ * re_, derived_.ref.n0, derived_.ref.lambda};
@@ -102,6 +121,8 @@ class Simulation {
   models::Friction<D> friction_;
   bool has_solids_ = false;
   std::vector<Index> offenders_;
+  std::string offender_value_name_;
+  std::vector<Real> offender_values_;
   int courant_over_ = 0;
   std::vector<Real> n_start_;
   std::vector<Vec<D>> acc_, x_old_;

@@ -169,10 +169,10 @@ TEST(CaseReader, UnknownKeySuggestsClosest) {
 }
 
 TEST(CaseReader, UnknownKeyWithoutCloseMatchListsTheKnownKeys) {
-  const auto m = errors(edit("  end: 2.0", "  end: 2.0\n  checkpoint_every: 3"));
+  const auto m = errors(edit("  end: 2.0", "  end: 2.0\n  snapshot_count: 3"));
   ASSERT_EQ(m.size(), 1u) << all(m);
-  EXPECT_ERROR(m, "time.checkpoint_every: found 'checkpoint_every' (unknown key)");
-  EXPECT_ERROR(m, "end, output_interval, max_steps");
+  EXPECT_ERROR(m, "time.snapshot_count: found 'snapshot_count' (unknown key)");
+  EXPECT_ERROR(m, "end, output_interval, max_steps, checkpoint_every");
   EXPECT_FALSE(any_contains(m, "did you mean"));
 }
 
@@ -490,6 +490,7 @@ TEST(CaseReader, TimeAndOutputIntervalAreChecked) {
   EXPECT_ERROR(m, "time.max_steps: found '0', expected an integer >= 1");
   const Case c = parse_case_string(edit("end: 2.0", "end: 2.0\n  max_steps: 100"), "case.yaml");
   EXPECT_EQ(c.max_steps, 100);
+  EXPECT_FALSE(c.output.checkpoint_every.has_value());
 }
 
 TEST(CaseReader, NumericsRangesAreChecked) {
@@ -743,6 +744,10 @@ TEST(CaseReader, ResolvedYamlFillsEveryDefault) {
   }
   EXPECT_EQ(y.find("dt_fixed"), std::string::npos) << y;  // unset optional, no default
   EXPECT_EQ(y.find("max_steps"), std::string::npos) << y;
+  EXPECT_EQ(y.find("checkpoint_every"), std::string::npos) << y;
+  for (const std::string line : {"  on_ppe_failure: stop\n", "  on_courant_violation: stop\n",
+                                 "  on_lost_particles: stop\n"})
+    EXPECT_NE(y.find(line), std::string::npos) << "missing '" << line << "' in\n" << y;
   // A wall without a friction key uses the solid's coefficient: no default to write.
   EXPECT_NE(y.find("  - name: tank\n    kind: wall\n    density: 1000\ngeometry:\n"),
             std::string::npos)
@@ -999,7 +1004,8 @@ TEST(CaseReader, DocsListEveryWord) {
   for (const std::string key :
        {"materials.1.kind", "numerics.source_term", "numerics.source_density",
         "numerics.compressibility_rhs", "numerics.pressure_gradient", "numerics.preconditioner",
-        "numerics.friction.strip", "numerics.friction.stage", "numerics.friction.pair_load"}) {
+        "numerics.friction.strip", "numerics.friction.stage", "numerics.friction.pair_load",
+        "numerics.on_ppe_failure", "numerics.on_courant_violation", "numerics.on_lost_particles"}) {
     const std::string leaf = key.substr(key.rfind('.') + 1);
     const auto row_at = doc.find("\n| `" + leaf + "` | word |");
     ASSERT_NE(row_at, std::string::npos) << "docs/case-format.md has no row for " << key;
@@ -1026,9 +1032,10 @@ TEST(CaseReader, DocsListEveryWord) {
 
 TEST(CaseReader, DocsDescribeEveryKey) {
   const std::string doc = read_docs();
-  Case c = parse_case_string(kValid, "case.yaml",
-                             {"time.max_steps=3", "numerics.dt_fixed=1e-4", "settle.hold=0.5",
-                              "materials.tank.friction_coefficient=0.1"});
+  Case c =
+      parse_case_string(kValid, "case.yaml",
+                        {"time.max_steps=3", "time.checkpoint_every=10", "numerics.dt_fixed=1e-4",
+                         "settle.hold=0.5", "materials.tank.friction_coefficient=0.1"});
   std::istringstream y(resolved_yaml(c));
   std::vector<std::string> keys = {"dynamic_viscosity", "friction_angle_deg"};
   std::string line;
@@ -1042,6 +1049,21 @@ TEST(CaseReader, DocsDescribeEveryKey) {
     EXPECT_NE(doc.find("`" + k + "`"), std::string::npos)
         << "docs/case-format.md lacks `" << k << "`";
   }
+}
+
+TEST(CaseReader, CheckpointEveryIsAPositiveStepCount) {
+  const Case c =
+      parse_case_string(edit("end: 2.0", "end: 2.0\n  checkpoint_every: 250"), "case.yaml");
+  EXPECT_EQ(c.output.checkpoint_every, 250);
+  EXPECT_NE(resolved_yaml(c).find("\n  checkpoint_every: 250\n"), std::string::npos)
+      << resolved_yaml(c);
+  EXPECT_EQ(round_trip(c), c);
+  auto m = errors(edit("end: 2.0", "end: 2.0\n  checkpoint_every: 0"));
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m, "time.checkpoint_every: found '0', expected an integer >= 1 (steps)");
+  m = errors(edit("end: 2.0", "end: 2.0\n  checkpoint_every: 0.5"));
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m, "time.checkpoint_every: found '0.5'");
 }
 
 }  // namespace

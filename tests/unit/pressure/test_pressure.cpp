@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "../lattice.hpp"
@@ -126,4 +127,35 @@ TEST(ConjugateGradient, IncompleteCholeskyNeedsFewerIterationsThanJacobi) {
     it[k] = rep.solve.iterations;
   }
   EXPECT_LT(it[1] * 2, it[0]) << "Jacobi " << it[0] << ", IC(0) " << it[1];
+}
+
+// The rows named for a failed pressure solve: the largest |b - A x|, largest first, ties by row,
+// a NaN row first, never more than asked for (nor than there are rows).
+TEST(ConjugateGradient, LargestResidualRowsRanksRowsByAbsoluteResidual) {
+  // A = diag(1, 2, 3, 4, 5) with one off-diagonal pair (rows 0 and 1).
+  pressure::CsrMatrix a;
+  a.n = 5;
+  a.offset = {0, 2, 4, 5, 6, 7};
+  a.col = {0, 1, 1, 0, 2, 3, 4};
+  a.val = {1.0, 0.5, 2.0, 0.5, 3.0, 4.0, 5.0};
+  a.diag = {1.0, 2.0, 3.0, 4.0, 5.0};
+  const std::vector<Real> x = {1.0, 1.0, 1.0, 1.0, 1.0};   // A x = 1.5, 2.5, 3, 4, 5
+  const std::vector<Real> b = {1.5, 0.5, 3.25, 7.0, 4.0};  // residuals 0, -2, 0.25, 3, -1
+  const auto rows = pressure::largest_residual_rows(a, b, x, 3);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].first, 3);
+  EXPECT_DOUBLE_EQ(rows[0].second, 3.0);
+  EXPECT_EQ(rows[1].first, 1);
+  EXPECT_DOUBLE_EQ(rows[1].second, 2.0);
+  EXPECT_EQ(rows[2].first, 4);
+  EXPECT_DOUBLE_EQ(rows[2].second, 1.0);
+  EXPECT_EQ(pressure::largest_residual_rows(a, b, x, 50).size(), 5u);
+  EXPECT_TRUE(pressure::largest_residual_rows(a, b, x, 0).empty());
+
+  auto bn = b;
+  bn[2] = std::numeric_limits<Real>::quiet_NaN();
+  const auto with_nan = pressure::largest_residual_rows(a, bn, x, 2);
+  ASSERT_EQ(with_nan.size(), 2u);
+  EXPECT_EQ(with_nan[0].first, 2);
+  EXPECT_EQ(with_nan[1].first, 3);
 }

@@ -28,8 +28,9 @@ int main(int argc, char** argv) {
   run->add_flag(
       "--restart", ro.restart,
       "continue the run in --out from its newest valid checkpoint, appending to its series");
-  run->add_option("--checkpoint-every", ro.checkpoint_every, "write a checkpoint every N steps")
-      ->check(CLI::PositiveNumber);
+  run->add_option("--checkpoint-every", ro.checkpoint_every,
+                  "write a checkpoint every N steps (overrides time.checkpoint_every; 0: none)")
+      ->check(CLI::NonNegativeNumber);
   run->add_flag("-q,--quiet", ro.quiet, "print nothing but errors");
 
   std::string check_file;
