@@ -122,6 +122,96 @@ else
   skip out-under-read-only-folder "running as root: permissions are not enforced"
 fi
 
+# A full disk. Two ways to provoke one without privileges: the file size limit (`ulimit -f`, with
+# SIGXFSZ ignored so that write(2) fails with EFBIG instead of killing the process), and a
+# temporary file that is a symlink to /dev/full (write(2) fails with ENOSPC). Either way: exit 3,
+# a message naming the file meant, no temporary file left behind, and every file written before
+# byte for byte as it was (frames, particles.pvd, series.csv, checkpoints), so a --restart goes
+# on from the newest checkpoint.
+limited() {  # limited KIB TALUS ARGS...: talus under a file size limit of KIB KiB
+  local kib=$1
+  shift
+  (trap '' XFSZ; ulimit -f "$kib"; exec "$talus" "$@") > "$tmp/stdout" 2> "$tmp/stderr" < /dev/null
+}
+no_tmp() { [ -z "$(find "$1" -name '*.tmp')" ]; }
+same_as() {  # same_as SNAPSHOT DIR FILES...: each file identical to its copy in SNAPSHOT
+  local snap=$1 d=$2 f
+  shift 2
+  for f in "$@"; do cmp -s "$snap/$f" "$d/$f" || { echo "       $f differs" >&2; return 1; }; done
+}
+frames=(--output-interval 0.005 -j 1)
+
+# The first frame (54 KiB) does not fit under a 48 KiB limit.
+problems=()
+limited 48 run "$case_file" --out "$tmp/fsize" "${steps[@]}" "${frames[@]}"
+code=$?
+[ "$code" = 3 ] || problems+=("exit code $code, expected 3")
+for s in "cannot write '$tmp/fsize/particles_000000.vtu'" "$(printf 'File too large')" "ulimit -f"; do
+  grep -qF -- "$s" "$tmp/stderr" || problems+=("stderr lacks '$s'")
+done
+also '[ ! -e "$tmp/fsize/particles_000000.vtu" ]' "a particles_000000.vtu was left"
+also 'no_tmp "$tmp/fsize"' "a temporary file was left: $(find "$tmp/fsize" -name '*.tmp')"
+also 'grep -q "\"status\": \"failed\"" "$tmp/fsize/run.json"' "run.json does not say failed"
+report disk-full-first-frame
+
+# A run of 40 steps (frames 0-8, checkpoints at 30 and 40), then a restart that finds the disk
+# full when it writes frame 9 (step 45).
+"$talus" run "$case_file" --out "$tmp/df" --max-steps 40 --checkpoint-every 10 -q "${frames[@]}" \
+  > /dev/null 2>&1 || echo "run_io_errors: the run before the full disk failed" >&2
+(cd "$tmp/df" && ls particles_*.vtu) > "$tmp/df.frames"
+cp -a "$tmp/df" "$tmp/df.before"
+kept=($(cat "$tmp/df.frames") particles.pvd series.csv checkpoints/checkpoint_000000030.bin
+      checkpoints/checkpoint_000000040.bin)
+ln -s /dev/full "$tmp/df/particles_000009.vtu.tmp"
+expect disk-full-frame 3 "cannot write '$tmp/df/particles_000009.vtu'|No space left on device|the last complete frame: $tmp/df/particles_000008.vtu|the newest checkpoint" -- \
+  run "$case_file" --out "$tmp/df" --restart --max-steps 80 --checkpoint-every 10 -q "${frames[@]}"
+also '[ ! -e "$tmp/df/particles_000009.vtu" ] && [ ! -L "$tmp/df/particles_000009.vtu.tmp" ]' \
+  "frame 9 or its temporary file is there"
+also 'no_tmp "$tmp/df"' "a temporary file was left"
+also 'same_as "$tmp/df.before" "$tmp/df" "${kept[@]}"' "a file written before the full disk changed"
+also 'grep -q "\"status\": \"failed\"" "$tmp/df/run.json" && grep -q "particles_000009.vtu" "$tmp/df/run.json"' \
+  "run.json does not say failed naming the file"
+report disk-full-frame
+
+# The disk full when the checkpoint of step 50 is written: the two before it stay, and frame 9
+# (written at step 45) is complete and listed.
+ln -s /dev/full "$tmp/df/checkpoints/checkpoint_000000050.bin.tmp"
+expect disk-full-checkpoint 3 "cannot write '$tmp/df/checkpoints/checkpoint_000000050.bin'|No space left on device" -- \
+  run "$case_file" --out "$tmp/df" --restart --max-steps 80 --checkpoint-every 10 -q "${frames[@]}"
+also 'same_as "$tmp/df.before" "$tmp/df" checkpoints/checkpoint_000000030.bin checkpoints/checkpoint_000000040.bin' \
+  "an older checkpoint changed"
+also '[ "$(ls "$tmp/df/checkpoints")" = "$(printf "checkpoint_000000030.bin\ncheckpoint_000000040.bin")" ]' \
+  "checkpoints/ holds $(ls "$tmp/df/checkpoints" | tr '\n' ' ')"
+also 'grep -q "particles_000009.vtu" "$tmp/df/particles.pvd" && [ -s "$tmp/df/particles_000009.vtu" ]' \
+  "frame 9 is not complete and listed"
+also '[ "$(tail -c 1 "$tmp/df/series.csv" | od -An -c | tr -d " ")" = "\n" ]' "series.csv ends in a partial row"
+also 'no_tmp "$tmp/df"' "a temporary file was left"
+report disk-full-checkpoint
+
+# With room again, --restart goes on from the newest checkpoint to the end.
+expect disk-full-then-restart 0 "" -- \
+  run "$case_file" --out "$tmp/df" --restart --max-steps 80 --checkpoint-every 10 -q "${frames[@]}"
+also 'grep -q "\"status\": \"completed\"" "$tmp/df/run.json" && grep -q "\"steps\": 80" "$tmp/df/run.json"' \
+  "run.json does not say completed at step 80"
+report disk-full-then-restart
+
+# The PVD collection (rewritten whole at each frame) and run.json (written last).
+cp -a "$tmp/df.before" "$tmp/dp"
+ln -s /dev/full "$tmp/dp/particles.pvd.tmp"
+expect disk-full-pvd 3 "cannot write '$tmp/dp/particles.pvd'|No space left on device" -- \
+  run "$case_file" --out "$tmp/dp" --restart --max-steps 80 -q "${frames[@]}"
+also 'same_as "$tmp/df.before" "$tmp/dp" particles.pvd series.csv' "particles.pvd or series.csv changed"
+also 'no_tmp "$tmp/dp"' "a temporary file was left"
+report disk-full-pvd
+
+mkdir -p "$tmp/dj"
+ln -s /dev/full "$tmp/dj/run.json.tmp"
+expect disk-full-run-json 3 "cannot write '$tmp/dj/run.json'|No space left on device" -- \
+  run "$case_file" --out "$tmp/dj" --force "${steps[@]}" -j 1
+also '[ ! -e "$tmp/dj/run.json" ] && no_tmp "$tmp/dj"' "a run.json or its temporary file is there"
+also 'grep -q "</VTKFile>" "$tmp/dj/particles.pvd"' "the frames before are not listed in particles.pvd"
+report disk-full-run-json
+
 # Case files that cannot be read.
 expect check-missing-case 2 "$tmp/no-such-case.yaml: cannot read the case file: no such file" -- \
   check "$tmp/no-such-case.yaml"

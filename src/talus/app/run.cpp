@@ -71,9 +71,10 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
 
   // Restart: the newest valid checkpoint; the series are cut back to its time.
   std::optional<SimState<D>> restored;
+  std::string last_checkpoint;  // the newest one, read or written
   if (opt.restart) {
     std::vector<std::string> skipped;
-    std::string path;
+    std::string& path = last_checkpoint;
     restored = io::read_latest_checkpoint<D>(dir, &skipped, &path);
     for (const auto& m : skipped) fmt::print(stderr, "talus: warning: skipped {}\n", m);
     if (!restored)
@@ -84,10 +85,7 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   }
 
   io::write_file_atomic(dir + "/case.resolved.yaml", io::resolved_yaml(c));
-  {
-    std::error_code ec;
-    fs::copy_file(c.source_file, dir + "/case.yaml", fs::copy_options::overwrite_existing, ec);
-  }
+  io::write_file_atomic(dir + "/case.yaml", io::read_file(c.source_file));  // (may be itself)
   io::PvdWriter pvd(dir);
   if (restored) {
     pvd.load_existing();
@@ -150,10 +148,13 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
                  static_cast<double>(ppe_iters_since), static_cast<double>(steps_since),
                  static_cast<double>(total_iters),     quiet_since};
     for (const auto& t : tally) st.driver.push_back(static_cast<double>(t.count));
-    return io::write_checkpoint<D>(dir, st);
+    last_checkpoint = io::write_checkpoint<D>(dir, st);
+    return last_checkpoint;
   };
   // Checkpoints of older versions carry 6 driver values (no warning counts).
+  bool resumed = false;  // the driver's counters come from the checkpoint
   if (restored && (restored->driver.size() == 6 || restored->driver.size() == 6 + tally.size())) {
+    resumed = true;
     frame = static_cast<int>(restored->driver[0]);
     next_frame = static_cast<long>(restored->driver[1]);
     ppe_iters_since = static_cast<long>(restored->driver[2]);
@@ -162,14 +163,13 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
     quiet_since = restored->driver[5];
     for (size_t k = 0; k + 6 < restored->driver.size(); ++k)
       tally[k].count = static_cast<long>(restored->driver[6 + k]);
-  } else {
-    write_output();
   }
   g_stop_signal.store(0);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   int stop_signal = 0;
   try {
+    if (!resumed) write_output();  // the initial frame
     while (sim.time() < end - 1e-12 * end) {
       if (c.max_steps && sim.steps() >= *c.max_steps) break;
       // Steps are not shortened to land on output times (that perturbs the pressure, whose
@@ -263,6 +263,11 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
     if (!pvd.entries().empty())
       failure += fmt::format("\n  the last complete frame: {}/{} (t = {} s)", dir,
                              pvd.entries().back().second, pvd.entries().back().first);
+    if (!last_checkpoint.empty())
+      failure += fmt::format(
+          "\n  the newest checkpoint: {} (continue with --restart once the "
+          "folder can be written)",
+          last_checkpoint);
   }
   for (const auto& t : tally) {
     if (t.count < 2 || !t.shown) continue;

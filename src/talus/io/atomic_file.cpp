@@ -1,6 +1,7 @@
 #include "talus/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -14,8 +15,15 @@ namespace talus::io {
 
 namespace {
 
+// strerror, with a hint where the system's words leave the cause open.
+std::string reason(int err) {
+  std::string r = std::strerror(err);
+  if (err == EFBIG) r += " (the file size limit of the process, ulimit -f, was reached)";
+  return r;
+}
+
 [[noreturn]] void fail(const std::string& what, const std::string& path, int err) {
-  throw IoError(what + " '" + path + "': " + std::strerror(err));
+  throw IoError(what + " '" + path + "': " + reason(err));
 }
 
 // Writes all of `bytes` to `fd`, retrying on EINTR and short writes. Returns 0 or an errno.
@@ -43,8 +51,13 @@ std::string parent_dir(const std::string& path) {
 
 void write_file_atomic(const std::string& path, std::string_view bytes) {
   const std::string tmp = path + ".tmp";
+  // Every message names the file meant (path) first; path itself is untouched on failure.
+  const std::string kept = " ('" + path + "' is left as it was)";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail("cannot create", tmp, errno);
+  if (fd < 0) {
+    const int e = errno;
+    throw IoError("cannot create '" + tmp + "' to write '" + path + "': " + reason(e));
+  }
 
   int err = write_all(fd, bytes);
   std::string what = "cannot write";
@@ -58,13 +71,12 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
   }
   if (err == 0 && std::rename(tmp.c_str(), path.c_str()) != 0) {
     err = errno;
-    what = "cannot rename '" + tmp + "' to";
     ::unlink(tmp.c_str());
-    fail(what, path, err);
+    throw IoError("cannot rename '" + tmp + "' to '" + path + "': " + reason(err) + kept);
   }
   if (err != 0) {
     ::unlink(tmp.c_str());
-    fail(what, tmp, err);
+    throw IoError(what + " '" + path + "' (through '" + tmp + "', removed): " + reason(err) + kept);
   }
 
   // Make the rename itself durable. Some file systems refuse fsync on a folder (EINVAL);
@@ -84,8 +96,17 @@ void append_line(const std::string& path, std::string_view line, bool sync) {
   if (buf.empty() || buf.back() != '\n') buf += '\n';
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) fail("cannot open for appending", path, errno);
+  struct stat st {};
+  const off_t before = ::fstat(fd, &st) == 0 ? st.st_size : -1;
   int err = write_all(fd, buf);
   std::string what = "cannot append to";
+  // A full disk can take part of the line: cut the file back so no reader sees half a row.
+  if (err != 0 && before >= 0 && ::ftruncate(fd, before) != 0) {
+    const int e = errno;
+    ::close(fd);
+    throw IoError("cannot append to '" + path + "': " + reason(err) +
+                  ", and cannot cut off the partial line: " + reason(e));
+  }
   if (err == 0 && sync && ::fsync(fd) != 0) {
     err = errno;
     what = "cannot fsync";

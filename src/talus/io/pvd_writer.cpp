@@ -118,7 +118,12 @@ void PvdWriter::add(double time, const std::string& vtu_filename_relative) {
                              " s of '" + last_f + "' (call truncate_after on restart)");
   }
   entries_.emplace_back(time, vtu_filename_relative);
-  rewrite();
+  try {
+    rewrite();
+  } catch (...) {
+    entries_.pop_back();  // the entries stay those of the file on disk
+    throw;
+  }
 }
 
 bool PvdWriter::load_existing() {

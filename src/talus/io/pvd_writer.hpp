@@ -14,7 +14,8 @@ class PvdWriter {
 
   // Appends a frame (time in s, file name relative to dir) and rewrites the .pvd atomically
   // with all entries so far. Times must increase strictly (std::logic_error otherwise); adding
-  // the same time and file as the last entry again is a no-op rewrite. Throws IoError.
+  // the same time and file as the last entry again is a no-op rewrite. Throws IoError, and then
+  // leaves the entries as they were (those of the file on disk).
   void add(double time, const std::string& vtu_filename_relative);
 
   // Replaces the entries with those of an existing <dir>/<basename>.pvd (for restart). Returns

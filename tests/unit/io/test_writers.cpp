@@ -1,8 +1,10 @@
 // Output writers: what is written must read back exactly, whole, and in the documented layout.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -178,6 +180,73 @@ TEST_F(AtomicFile, FailedRenameRemovesTemporary) {
   EXPECT_THROW(write_file_atomic(target, "x"), IoError);
   EXPECT_FALSE(fs::exists(target + ".tmp"));
   EXPECT_TRUE(fs::is_directory(target));
+}
+
+// A full disk, played by the file size limit of the process (RLIMIT_FSIZE, what `ulimit -f`
+// sets) with SIGXFSZ ignored, so that write(2) fails with EFBIG once a file would grow past it.
+// Restores both when it goes out of scope.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+    getrlimit(RLIMIT_FSIZE, &old_);
+    rlimit r = old_;
+    r.rlim_cur = bytes;
+    ok_ = setrlimit(RLIMIT_FSIZE, &r) == 0;
+  }
+  ~FileSizeLimit() {
+    setrlimit(RLIMIT_FSIZE, &old_);
+    std::signal(SIGXFSZ, old_handler_);
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  rlimit old_{};
+  void (*old_handler_)(int) = SIG_DFL;
+  bool ok_ = false;
+};
+
+TEST_F(AtomicFile, FullDiskLeavesThePreviousFileAndNoTemporary) {
+  const std::string p = path("frame.vtu");
+  write_file_atomic(p, "the previous frame");
+  {
+    FileSizeLimit limit(4096);
+    ASSERT_TRUE(limit.ok());
+    try {
+      write_file_atomic(p, std::string(10000, 'x'));
+      FAIL() << "a write past the file size limit did not throw";
+    } catch (const IoError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("cannot write '" + p + "'", 0), 0u) << what;  // the file meant first
+      EXPECT_NE(what.find(std::strerror(EFBIG)), std::string::npos) << what;
+      EXPECT_NE(what.find("is left as it was"), std::string::npos) << what;
+    }
+  }
+  EXPECT_EQ(slurp(p), "the previous frame");
+  EXPECT_FALSE(fs::exists(p + ".tmp"));
+}
+
+TEST_F(AtomicFile, AppendCutShortByAFullDiskLeavesWholeLinesOnly) {
+  const std::string p = path("series.csv");
+  append_line(p, "time_s,x_m");
+  for (int i = 0; i < 40; ++i) append_line(p, std::to_string(i) + "," + std::string(90, '7'));
+  const std::string before = slurp(p);
+  ASSERT_LT(before.size(), 4000u);
+  {
+    FileSizeLimit limit(4000);  // room for part of the next line only
+    ASSERT_TRUE(limit.ok());
+    try {
+      append_line(p, "40," + std::string(500, '7'));
+      FAIL() << "an append past the file size limit did not throw";
+    } catch (const IoError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("cannot append to '" + p + "'"), std::string::npos) << what;
+      EXPECT_NE(what.find(std::strerror(EFBIG)), std::string::npos) << what;
+    }
+  }
+  EXPECT_EQ(slurp(p), before);  // not a byte of the half line
+  append_line(p, "41,1");       // and the next append starts on its own line
+  EXPECT_EQ(slurp(p), before + "41,1\n");
 }
 
 TEST_F(AtomicFile, AppendLineAddsNewlineOnce) {
@@ -370,6 +439,20 @@ TEST_F(Pvd, TruncateAfterDropsLaterFramesAndRewrites) {
   r.add(0.075, "e.vtu");  // the restarted run carries on
   EXPECT_EQ(r.entries().back().second, "e.vtu");
   EXPECT_EQ(lines_of(slurp(path("run.pvd"))).size(), 8u);  // xml, VTKFile, Collection, 3, 2
+}
+
+TEST_F(Pvd, FailedAddKeepsTheEntriesOfTheFile) {
+  PvdWriter pvd(dir_);
+  pvd.add(0.0, "particles_000000.vtu");
+  const std::string before = slurp(pvd.path());
+  fs::create_directories(pvd.path() + ".tmp/x");  // the temporary file cannot be created
+  EXPECT_THROW(pvd.add(0.1, "particles_000001.vtu"), IoError);
+  ASSERT_EQ(pvd.entries().size(), 1u);
+  EXPECT_EQ(pvd.entries().back().second, "particles_000000.vtu");
+  EXPECT_EQ(slurp(pvd.path()), before);
+  fs::remove_all(pvd.path() + ".tmp");
+  pvd.add(0.1, "particles_000001.vtu");  // goes on where it stopped
+  EXPECT_EQ(pvd.entries().size(), 2u);
 }
 
 TEST_F(Pvd, LoadExistingWithoutFileIsEmptyAndBadFileThrows) {
