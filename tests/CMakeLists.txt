@@ -57,3 +57,17 @@ add_test(NAME cli.numerical_failures
                  ${CMAKE_SOURCE_DIR}/cases/paper/fluid2.yaml)
 set_tests_properties(cli.numerical_failures PROPERTIES LABELS "cli;short"
                      ENVIRONMENT ${TALUS_TEST_ENV})
+
+# valgrind memcheck of a short case (the README's command), when valgrind is installed
+# (`scripts/install-deps dev`): any memory error or definite leak fails the test (exit 1 from
+# valgrind; talus itself exits 0).
+find_program(VALGRIND_PROGRAM valgrind)
+if(VALGRIND_PROGRAM)
+  add_test(NAME memcheck.hydrostatic
+           COMMAND ${VALGRIND_PROGRAM} --error-exitcode=1 --leak-check=full
+                   --errors-for-leak-kinds=definite $<TARGET_FILE:talus> run
+                   ${CMAKE_SOURCE_DIR}/cases/hydrostatic/case.yaml
+                   --out ${CMAKE_BINARY_DIR}/test-out/memcheck --force --max-steps 3 -q -j 1)
+  set_tests_properties(memcheck.hydrostatic PROPERTIES LABELS memcheck
+                       ENVIRONMENT ${TALUS_TEST_ENV})
+endif()
