@@ -272,8 +272,8 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   for (const auto& t : tally) {
     if (t.count < 2 || !t.shown) continue;
     warnings.push_back(
-        fmt::format("{} in {} steps in all (the first is shown above), the last at "
-                    "step {}, t = {} s",
+        fmt::format("{} in {} steps in all (only the first is printed in full), the last at "
+                    "step {}, t = {:.6g} s",
                     t.what, t.count, t.last_step, t.last_time));
     fmt::print(stderr, "{}talus: warning: {}\n", tty ? "\n" : "", warnings.back());
   }
