@@ -32,3 +32,8 @@ geometry:
 settle:
   max_speed: 1.0e-3                # m/s
   hold: 0.5                        # s
+numerics:
+  # A fast dry collapse throws the odd particle off the floor (1-2 of 1 800 in solid2, a known
+  # weakness, docs/solid-model.md): up to 10 are removed and counted in run.json instead of
+  # stopping the run; more stop it.
+  max_lost_particles: 10

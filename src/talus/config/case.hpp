@@ -75,7 +75,7 @@ enum class PairLoad { Average, Upper, Isotropic, Pressure };
 struct Friction {
   Strip strip = Strip::Hat;
   double strip_half_width = 0.65;  // -, a (times l0) of the sharp strip (paper: 0.65)
-  bool inertia = false;            // include the relative-inertia load of eq. 6
+  bool inertia = true;             // include the relative-inertia load of eq. 6
   FrictionStage stage = FrictionStage::Corrected;  // on u*, on u* less gravity, or on u^{n+1}
   int iterations = 20;                             // projected Gauss-Seidel sweeps per step
   PairLoad pair_load = PairLoad::Isotropic;

@@ -764,7 +764,7 @@ TEST(CaseReader, ResolvedYamlFillsEveryDefault) {
                                  "  friction:\n",
                                  "    strip: hat\n",
                                  "    strip_half_width: 0.65\n",
-                                 "    inertia: false\n",
+                                 "    inertia: true\n",
                                  "    stage: corrected\n",
                                  "    iterations: 20\n",
                                  "    pair_load: isotropic\n",
@@ -792,7 +792,7 @@ TEST(CaseReader, ReadsEveryFrictionKey) {
   friction:
     strip: sharp
     strip_half_width: 0.5
-    inertia: true
+    inertia: false
     stage: predicted-without-gravity
     iterations: 7
     pair_load: average
@@ -802,7 +802,7 @@ TEST(CaseReader, ReadsEveryFrictionKey) {
   using namespace talus::config;
   EXPECT_EQ(c.numerics.friction.strip, Strip::Sharp);
   EXPECT_DOUBLE_EQ(c.numerics.friction.strip_half_width, 0.5);
-  EXPECT_TRUE(c.numerics.friction.inertia);
+  EXPECT_FALSE(c.numerics.friction.inertia);
   EXPECT_EQ(c.numerics.friction.stage, FrictionStage::PredictedWithoutGravity);
   EXPECT_EQ(c.numerics.friction.iterations, 7);
   EXPECT_EQ(c.numerics.friction.pair_load, PairLoad::Average);
@@ -949,7 +949,7 @@ TEST(CaseReader, FrictionAndSettleRoundTrip) {
   friction:
     strip: sharp
     strip_half_width: 0.3333333333333333
-    inertia: true
+    inertia: false
     stage: predicted-without-gravity
     iterations: 999
     pair_load: average
