@@ -19,6 +19,10 @@ $py scripts/figures.py martin-moyce --runs "$out/fluid2" "$out/fluid1" --labels 
   --L 0.15 --H 0.30 --data ../shared/data --out "$out/martin_moyce.png"
 $py scripts/figures.py deposits --runs "$out/solid1" "$out/solid2" --labels Solid1 Solid2 \
   --out "$out/deposits.png"
+# Eq. 11 of the paper, tan(theta) = mu: the quasi-static gate test over the friction coefficient.
+MUS="0.2 0.4 0.6 0.8" scripts/repose_sweep.sh "$talus" "$out/repose-gate" \
+  cases/repose-gate/case.yaml | tee "$out/repose-gate.md"
 echo
-echo "figures: $out/snapshots.png (paper fig. 4 a-d), $out/martin_moyce.png, $out/deposits.png"
+echo "figures: $out/snapshots.png (paper fig. 4 a-d), $out/martin_moyce.png, $out/deposits.png,"
+echo "  $out/repose-gate/repose_sweep.png (tan(theta) against mu, the gate test)"
 echo "open $out/<case>/particles.pvd in ParaView for the full time series"

@@ -337,7 +337,7 @@ def repose_sweep(args: argparse.Namespace) -> None:
     ax.set_xlim(0, top)
     ax.set_ylim(0, top)
     ax.legend(fontsize=8)
-    ax.set_title("Angle of repose of the collapsed column", fontsize=10)
+    ax.set_title(args.title, fontsize=10)
     _write(fig, args.out)
 
 
@@ -387,6 +387,7 @@ def _parser() -> argparse.ArgumentParser:
     r = sub.add_parser("repose-sweep", help="tan(theta) against mu over runs (needs repose.json)")
     r.add_argument("--runs", nargs="+", required=True, help="output folders")
     r.add_argument("--out", required=True, help="image file (.png, .pdf, ...)")
+    r.add_argument("--title", default="Angle of repose against friction", help="figure title")
     r.set_defaults(func=repose_sweep)
     return p
 

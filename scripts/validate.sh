@@ -13,6 +13,16 @@ for c in solid1 solid2; do
   "$talus" repose "$out/$c" > "$out/$c.repose.txt"
 done
 scripts/repose_sweep.sh "$talus" "$out/repose-sweep" > "$out/repose-sweep.md"
+# The quasi-static test (issue 5): the gate, at the paper's l0 and at half of it.
+MUS="0.2 0.4 0.6 0.8" scripts/repose_sweep.sh "$talus" "$out/gate-5mm" cases/repose-gate/case.yaml \
+  > "$out/gate-5mm.md"
+MUS="0.2 0.4 0.6 0.8" SPACING=0.0025 scripts/repose_sweep.sh "$talus" "$out/gate-2.5mm" \
+  cases/repose-gate/case.yaml > "$out/gate-2.5mm.md"
+for c in solid1 solid2; do
+  "$talus" run "cases/paper/$c.yaml" --out "$out/$c-2.5mm" --force --end-time 4 \
+    --set particle_spacing=0.0025
+  "$talus" repose "$out/$c-2.5mm" > "$out/$c-2.5mm.repose.txt"
+done
 /usr/bin/python3 scripts/figures.py deposits --runs "$out/solid1" "$out/solid2" --labels Solid1 Solid2 \
   --out "$out/deposits.png"
 doc=docs/validation.md
@@ -37,11 +47,21 @@ doc=docs/validation.md
   $py scripts/validate.py surface "$out/hydrostatic"
   echo "## Solid collapses (talus repose on the last frame)"
   echo
-  for c in solid1 solid2; do echo '```'; cat "$out/$c.repose.txt"; echo '```'; done
+  for c in solid1 solid2 solid1-2.5mm solid2-2.5mm; do
+    echo '```'; cat "$out/$c.repose.txt"; echo '```'
+  done
   echo
   echo "## Friction sweep of the collapse (solid2 geometry, mu = 0.1 .. 0.8)"
   echo
   cat "$out/repose-sweep.md"
+  echo
+  echo "## Quasi-static repose: the gate lifted at 0.05 m/s (cases/repose-gate), l0 = 5 mm"
+  echo
+  cat "$out/gate-5mm.md"
+  echo
+  echo "## The gate at l0 = 2.5 mm"
+  echo
+  cat "$out/gate-2.5mm.md"
   echo
   echo "Figures: \`$out/deposits.png\`, \`$out/repose-sweep/repose_sweep.png\`."
 } > "$doc"
