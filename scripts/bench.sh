@@ -42,6 +42,10 @@ PY
   for t in 1 2; do
     row "$t" fluid2 cases/paper/fluid2.yaml --end-time 1 --output-interval 1 --set numerics.dt_fixed=2e-4
   done
+  row 1 fluid2-jacobi cases/paper/fluid2.yaml --end-time 1 --output-interval 1 --set numerics.dt_fixed=2e-4 \
+    --set numerics.preconditioner=jacobi
+  row 1 fluid2-amg cases/paper/fluid2.yaml --end-time 1 --output-interval 1 --set numerics.dt_fixed=2e-4 \
+    --set numerics.preconditioner=amg
   echo
   echo "paper/fluid2 to t = 1 s with the adaptive time step (Courant 0.2, dt_max 1e-3 s):"
   echo
@@ -50,14 +54,57 @@ PY
   for t in 1 2; do
     row "$t" fluid2-adaptive cases/paper/fluid2.yaml --end-time 1 --output-interval 1
   done
+  row 1 fluid2-adaptive-amg cases/paper/fluid2.yaml --end-time 1 --output-interval 1 \
+    --set numerics.preconditioner=amg
+  OMP_NUM_THREADS=1 "$build/bench/talus_bench" --benchmark_repetitions=3 \
+    --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
+    --benchmark_out="$out/bench.json" --benchmark_out_format=json > "$out/bench.txt" 2>&1
+  echo
+  echo "## Pressure solve against N (scaled 2D dam break, 1 thread)"
+  echo
+  echo "The PPE of the 21st step of the 2D fluid dam break at l0 = 5 mm / s, assembled once per s and"
+  echo "solved to the default tolerance (1e-8) by \`ppe_setup_solve\`; preconditioner setup alone by"
+  echo "\`ppe_setup\`. Iterations are deterministic: *warm* from P^n as in the run, *cold* from 0 (the"
+  echo "warm start gets better with s because the stabilising viscosity limits dt to ~l0^2, so the cold"
+  echo "count is the one that shows the preconditioner). Times: median of 3 repetitions on a shared"
+  echo "machine; the solve is setup + iterations."
+  echo
+  $py - "$out/bench.json" <<'PY'
+import json, sys
+runs = json.load(open(sys.argv[1]))["benchmarks"]
+med = {r["run_name"]: r for r in runs if r.get("aggregate_name") == "median"}
+names = {0: "jacobi", 1: "incomplete-cholesky", 2: "amg"}
+print("| s | particles | unknowns | jacobi it warm / cold | ic0 it warm / cold | amg it warm / cold "
+      "| jacobi ms | ic0 setup ms | ic0 ms | amg setup ms | amg ms | amg levels, op. complexity "
+      "| ic0 ms / amg ms |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+for s in (1, 2, 4, 8, 16):
+    solve = {pc: med.get(f"ppe_setup_solve/{s}/{pc}") for pc in names}
+    setup = {pc: med.get(f"ppe_setup/{s}/{pc}") for pc in names}
+    if solve[2] is None:
+        continue
+    def its(pc):
+        r = solve[pc]
+        return "-" if r is None else f"{r['iterations']:.0f} / {r['cold_iterations']:.0f}"
+    def ms(r):
+        return "-" if r is None else f"{r['real_time']:.3g}"
+    ratio = (f"{solve[1]['real_time'] / solve[2]['real_time']:.2f}"
+             if solve[1] is not None else "-")
+    print(f"| {s} | {solve[2]['N']:.0f} | {solve[2]['unknowns']:.0f} | {its(0)} | {its(1)} | {its(2)} "
+          f"| {ms(solve[0])} | {ms(setup[1])} | {ms(solve[1])} | {ms(setup[2])} | {ms(solve[2])} "
+          f"| {setup[2]['levels']:.0f}, {setup[2]['op_complexity']:.2f} | {ratio} |")
+PY
+  echo
+  echo "Jacobi is not run at s = 16 (thousands of iterations)."
   echo
   echo "## Micro benchmarks (Google Benchmark, 1 thread, median of 3 repetitions)"
   echo
-  echo "Scaled dam break: the paper's column and tank at l0 = 5 mm / s in 2D (10 mm / s in 3D); the argument is s (and 1 for solids in whole_step)."
+  echo "Scaled dam break: the paper's column and tank at l0 = 5 mm / s in 2D (10 mm / s in 3D); the"
+  echo "first argument is s. whole_step: s, solids (0/1), preconditioner; ppe_setup and ppe_setup_solve:"
+  echo "s, preconditioner (0 jacobi, 1 incomplete-cholesky, 2 amg)."
   echo
   echo '```'
-  OMP_NUM_THREADS=1 "$build/bench/talus_bench" --benchmark_repetitions=3 \
-    --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 2>&1 | grep -v '^\*\*\*WARNING'
+  grep -v '^\*\*\*WARNING' "$out/bench.txt"
   echo '```'
 } > "$doc"
 cat "$doc"

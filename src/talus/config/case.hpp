@@ -48,7 +48,7 @@ enum class SourceTerm { Mixed, Density };                  // PPE source (method
 enum class DensityAt { StepStart, Predicted };             // which n enters the mixed source
 enum class Gradient { Standard, Corrected };               // pressure gradient (method 4, 10.1)
 enum class CompressibilityRhs { None, PreviousPressure };  // alpha P^n term on the RHS
-enum class Preconditioner { Jacobi, IncompleteCholesky };
+enum class Preconditioner { Jacobi, IncompleteCholesky, Amg };
 enum class OnTrouble { Stop, Warn };  // what a run does when a limit is passed
 
 // Friction of solid particles (method.md 7; docs/solid-model.md has the measured effect of each).

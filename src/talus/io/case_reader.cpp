@@ -65,7 +65,8 @@ struct Words<config::OnTrouble> {
 template <>
 struct Words<config::Preconditioner> {
   static constexpr std::array values{config::Preconditioner::Jacobi,
-                                     config::Preconditioner::IncompleteCholesky};
+                                     config::Preconditioner::IncompleteCholesky,
+                                     config::Preconditioner::Amg};
 };
 
 template <>

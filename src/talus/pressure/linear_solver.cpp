@@ -67,10 +67,14 @@ void ConjugateGradient::factor_ic0(const CsrMatrix& a) {
 }
 
 void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r,
-                                             std::vector<Real>& z, config::Preconditioner p) const {
+                                             std::vector<Real>& z, config::Preconditioner p) {
   const Index n = a.n;
   if (p == config::Preconditioner::Jacobi) {
     par::for_each(n, [&](Index i) { z[i] = r[i] / a.diag[i]; });
+    return;
+  }
+  if (p == config::Preconditioner::Amg) {
+    amg_.apply(r, z);
     return;
   }
   // Forward solve L y = r, then backward L^T z = y (serial; the factor is sequential).
@@ -84,6 +88,11 @@ void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vect
     const Real zi = z[i];
     for (Index k = l_offset_[i]; k < l_offset_[i + 1]; ++k) z[l_col_[k]] -= l_val_[k] * zi;
   }
+}
+
+void ConjugateGradient::prepare(const CsrMatrix& a, config::Preconditioner p) {
+  if (p == config::Preconditioner::IncompleteCholesky) factor_ic0(a);
+  if (p == config::Preconditioner::Amg) amg_.setup(a);
 }
 
 SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>& b,
@@ -102,7 +111,7 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
     rep.converged = true;
     return rep;
   }
-  if (opt.preconditioner == config::Preconditioner::IncompleteCholesky) factor_ic0(a);
+  prepare(a, opt.preconditioner);
   a.multiply(x, q_);
   par::for_each(n, [&](Index i) { r_[i] = b[i] - q_[i]; });
   Real rnorm = std::sqrt(dot(r_, r_));

@@ -5,18 +5,10 @@
 
 #include "talus/config/case.hpp"
 #include "talus/core/types.hpp"
+#include "talus/pressure/amg.hpp"
+#include "talus/pressure/csr_matrix.hpp"
 
 namespace talus::pressure {
-
-struct CsrMatrix {
-  Index n = 0;
-  std::vector<Index> offset;  // n + 1
-  std::vector<Index> col;
-  std::vector<Real> val;
-  std::vector<Real> diag;  // A_ii, kept apart for the preconditioner
-
-  void multiply(const std::vector<Real>& x, std::vector<Real>& y) const;
-};
 
 struct SolveReport {
   int iterations = 0;
@@ -33,17 +25,24 @@ struct SolverOptions {
 // Solves A x = b starting from x (warm start). Deterministic for a given thread count.
 class ConjugateGradient {
  public:
+  // Calls prepare(a, opt.preconditioner), then iterates.
   SolveReport solve(const CsrMatrix& a, const std::vector<Real>& b, std::vector<Real>& x,
                     const SolverOptions& opt);
+  // Builds the preconditioner for a (IC(0) factor, multigrid hierarchy; nothing for Jacobi).
+  // Public so that its cost can be measured on its own.
+  void prepare(const CsrMatrix& a, config::Preconditioner p);
+  // The multigrid hierarchy of the last prepare() with Preconditioner::Amg.
+  const Amg& amg() const { return amg_; }
 
  private:
   void factor_ic0(const CsrMatrix& a);
   void apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r, std::vector<Real>& z,
-                            config::Preconditioner p) const;
+                            config::Preconditioner p);
   std::vector<Real> r_, z_, p_, q_;
   // Incomplete Cholesky IC(0): lower factor in the pattern of A's lower triangle.
   std::vector<Index> l_offset_, l_col_;
   std::vector<Real> l_val_, l_diag_;
+  Amg amg_;
 };
 
 }  // namespace talus::pressure

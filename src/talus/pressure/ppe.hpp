@@ -53,6 +53,8 @@ class PressureSolver {
 
   const CsrMatrix& matrix() const { return a_; }
   const std::vector<Real>& rhs() const { return b_; }
+  // Particle of each unknown (row) of matrix().
+  const std::vector<Index>& unknown_particles() const { return particle_of_; }
 
  private:
   CsrMatrix a_;

@@ -78,6 +78,8 @@ class Simulation {
   const std::vector<Real>& density() const { return rho_; }
   // Accumulated weight above each solid/wall particle (eq. 7), N/m^3, of the last step.
   const std::vector<Real>& overburden() const { return p_h_; }
+  // The pressure system of the last step (benchmarks of the linear solver).
+  const pressure::PressureSolver<D>& pressure_solver() const { return ppe_; }
 
  private:
   void refresh_material_arrays();

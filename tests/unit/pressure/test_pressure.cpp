@@ -58,7 +58,7 @@ TEST(FreeSurface, RestingBlockFlagsExactlyItsOuterLayer3D) {
   surface_is_outer_layer<3>();
 }
 
-TEST(ConjugateGradient, SolvesManufacturedPpeSystemBothPreconditioners) {
+TEST(ConjugateGradient, SolvesManufacturedPpeSystemEveryPreconditioner) {
   // The PPE matrix of a 20 x 20 block with its outer layer Dirichlet; manufactured solution
   // P(x, y) = 1000 (1 + x + 2 y^2); b = A P. CG must return P to the solver tolerance.
   Block<2> b(20);
@@ -89,7 +89,8 @@ TEST(ConjugateGradient, SolvesManufacturedPpeSystemBothPreconditioners) {
   ASSERT_EQ(static_cast<Index>(exact.size()), a.n);
   std::vector<Real> rhs;
   a.multiply(exact, rhs);
-  for (auto pc : {config::Preconditioner::Jacobi, config::Preconditioner::IncompleteCholesky}) {
+  for (auto pc : {config::Preconditioner::Jacobi, config::Preconditioner::IncompleteCholesky,
+                  config::Preconditioner::Amg}) {
     pressure::ConjugateGradient cg;
     std::vector<Real> x(exact.size(), 0.0);
     const auto rep = cg.solve(a, rhs, x, {1e-10, 1000, pc});

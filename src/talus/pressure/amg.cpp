@@ -1,0 +1,324 @@
+#include "talus/pressure/amg.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "talus/core/parallel.hpp"
+
+namespace talus::pressure {
+
+namespace {
+
+constexpr int kMaxLevels = 25;
+// Above this size the coarsest level (reached only when coarsening stalls) is not factorised
+// densely (n^3/3 flops each step) but smoothed by kCoarseSweeps symmetric Gauss-Seidel sweeps.
+constexpr Index kDenseMax = 600;
+constexpr int kCoarseSweeps = 4;
+constexpr Index kFree = -1, kIsolated = -2;
+
+// Strong connections of each stored entry: off-diagonal with a_ij^2 >= theta^2 a_ii a_jj.
+// The test is symmetric in i and j, so the strength graph is undirected.
+void strength(const CsrMatrix& a, Real theta, std::vector<std::uint8_t>& strong) {
+  strong.assign(a.col.size(), 0);
+  const Real t2 = theta * theta;
+  par::for_each(a.n, [&](Index i) {
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
+      const Index j = a.col[k];
+      if (j != i && a.val[k] * a.val[k] >= t2 * a.diag[i] * a.diag[j]) strong[k] = 1;
+    }
+  });
+}
+
+// Greedy aggregation on the strength graph; returns the number of aggregates. agg[i] is the
+// aggregate of node i, or kIsolated for nodes without strong connections (they are left to the
+// smoother, which solves them almost exactly: their row is dominated by the diagonal).
+Index aggregate(const CsrMatrix& a, const std::vector<std::uint8_t>& strong,
+                std::vector<Index>& agg, std::vector<Index>& first_pass) {
+  const Index n = a.n;
+  agg.assign(static_cast<size_t>(n), kFree);
+  for (Index i = 0; i < n; ++i) {
+    bool any = false;
+    for (Index k = a.offset[i]; k < a.offset[i + 1] && !any; ++k) any = strong[k] != 0;
+    if (!any) agg[i] = kIsolated;
+  }
+  // 1. A free node whose strong neighbours are all free becomes a root: it and they form an
+  //    aggregate (in row order, so the result does not depend on threads).
+  Index nc = 0;
+  for (Index i = 0; i < n; ++i) {
+    if (agg[i] != kFree) continue;
+    bool all_free = true;
+    for (Index k = a.offset[i]; k < a.offset[i + 1] && all_free; ++k)
+      if (strong[k] && agg[a.col[k]] != kFree) all_free = false;
+    if (!all_free) continue;
+    agg[i] = nc;
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k)
+      if (strong[k]) agg[a.col[k]] = nc;
+    ++nc;
+  }
+  // 2. Every node still free has a strong neighbour aggregated in pass 1 (else it would have
+  //    been a root): it joins the aggregate of its strongest such neighbour.
+  first_pass = agg;
+  for (Index i = 0; i < n; ++i) {
+    if (agg[i] != kFree) continue;
+    Real best = 0.0;
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
+      const Index j = a.col[k];
+      if (strong[k] && first_pass[j] >= 0 && std::abs(a.val[k]) > best) {
+        best = std::abs(a.val[k]);
+        agg[i] = first_pass[j];
+      }
+    }
+  }
+  // 3. Safety net (not reached by the argument above): what is left forms aggregates of its own.
+  for (Index i = 0; i < n; ++i) {
+    if (agg[i] != kFree) continue;
+    agg[i] = nc;
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k)
+      if (strong[k] && agg[a.col[k]] == kFree) agg[a.col[k]] = nc;
+    ++nc;
+  }
+  return nc;
+}
+
+// P = (I - omega D_F^-1 A_F) P_tent with A_F the matrix with weak entries lumped onto the
+// diagonal (the filtered diagonal dfilt keeps the row sums of A).
+void smoothed_prolongator(const CsrMatrix& a, const std::vector<std::uint8_t>& strong,
+                          const std::vector<Index>& agg, Index nc, std::vector<Real>& dfilt,
+                          std::vector<Index>& marker, CsrMatrix& p) {
+  const Index n = a.n;
+  dfilt.resize(static_cast<size_t>(n));
+  Real rho = 0.0;  // Gershgorin bound of the spectral radius of D_F^-1 A_F
+  for (Index i = 0; i < n; ++i) {
+    Real d = a.diag[i], off = 0.0;
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
+      if (a.col[k] == i) continue;
+      if (strong[k])
+        off += std::abs(a.val[k]);
+      else
+        d += a.val[k];
+    }
+    if (d <= 0.0) d = a.diag[i];  // lumping must not destroy the diagonal
+    dfilt[i] = d;
+    rho = std::max(rho, (d + off) / d);
+  }
+  const Real omega = 4.0 / (3.0 * rho);
+
+  p.n = n;
+  p.offset.assign(static_cast<size_t>(n) + 1, 0);
+  p.col.clear();
+  p.val.clear();
+  p.diag.clear();
+  marker.assign(static_cast<size_t>(nc), -1);
+  for (Index i = 0; i < n; ++i) {
+    const Index start = static_cast<Index>(p.col.size());
+    auto add = [&](Index c, Real v) {
+      if (marker[c] < start) {
+        marker[c] = static_cast<Index>(p.col.size());
+        p.col.push_back(c);
+        p.val.push_back(v);
+      } else {
+        p.val[marker[c]] += v;
+      }
+    };
+    const Real s = omega / dfilt[i];
+    if (agg[i] >= 0) add(agg[i], 1.0 - s * dfilt[i]);
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
+      const Index j = a.col[k];
+      if (j != i && strong[k] && agg[j] >= 0) add(agg[j], -s * a.val[k]);
+    }
+    p.offset[i + 1] = static_cast<Index>(p.col.size());
+  }
+}
+
+// t = m^T, m having `cols` columns; rows of t list their columns in ascending order.
+void transpose(const CsrMatrix& m, Index cols, CsrMatrix& t) {
+  t.n = cols;
+  t.offset.assign(static_cast<size_t>(cols) + 1, 0);
+  for (const Index c : m.col) ++t.offset[c + 1];
+  for (Index c = 0; c < cols; ++c) t.offset[c + 1] += t.offset[c];
+  t.col.resize(m.col.size());
+  t.val.resize(m.val.size());
+  t.diag.clear();
+  std::vector<Index> next(t.offset.begin(), t.offset.end() - 1);
+  for (Index i = 0; i < m.n; ++i)
+    for (Index k = m.offset[i]; k < m.offset[i + 1]; ++k) {
+      const Index w = next[m.col[k]]++;
+      t.col[w] = i;
+      t.val[w] = m.val[k];
+    }
+}
+
+// c = a b (a: a.n x inner, b: inner x cols), with the diagonal kept apart when `square`.
+void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, std::vector<Index>& marker,
+              CsrMatrix& c, bool square) {
+  c.n = a.n;
+  c.offset.assign(static_cast<size_t>(a.n) + 1, 0);
+  c.col.clear();
+  c.val.clear();
+  marker.assign(static_cast<size_t>(cols), -1);
+  for (Index i = 0; i < a.n; ++i) {
+    const Index start = static_cast<Index>(c.col.size());
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
+      const Index j = a.col[k];
+      const Real v = a.val[k];
+      for (Index q = b.offset[j]; q < b.offset[j + 1]; ++q) {
+        const Index cc = b.col[q];
+        if (marker[cc] < start) {
+          marker[cc] = static_cast<Index>(c.col.size());
+          c.col.push_back(cc);
+          c.val.push_back(v * b.val[q]);
+        } else {
+          c.val[marker[cc]] += v * b.val[q];
+        }
+      }
+    }
+    c.offset[i + 1] = static_cast<Index>(c.col.size());
+  }
+  c.diag.clear();
+  if (!square) return;
+  c.diag.assign(static_cast<size_t>(c.n), 0.0);
+  for (Index i = 0; i < c.n; ++i)
+    for (Index k = c.offset[i]; k < c.offset[i + 1]; ++k)
+      if (c.col[k] == i) c.diag[i] = c.val[k];
+}
+
+void gauss_seidel_forward(const CsrMatrix& a, const std::vector<Real>& b, std::vector<Real>& x) {
+  for (Index i = 0; i < a.n; ++i) {
+    Real s = b[i];
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k)
+      if (a.col[k] != i) s -= a.val[k] * x[a.col[k]];
+    x[i] = s / a.diag[i];
+  }
+}
+
+void gauss_seidel_backward(const CsrMatrix& a, const std::vector<Real>& b, std::vector<Real>& x) {
+  for (Index i = a.n - 1; i >= 0; --i) {
+    Real s = b[i];
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k)
+      if (a.col[k] != i) s -= a.val[k] * x[a.col[k]];
+    x[i] = s / a.diag[i];
+  }
+}
+
+}  // namespace
+
+void Amg::setup(const CsrMatrix& a) {
+  fine_ = &a;
+  nlev_ = 0;
+  // Level objects are kept between setups so that their storage is reused; sized once so that
+  // references to coarse operators stay valid while the hierarchy grows.
+  if (levels_.size() < static_cast<size_t>(kMaxLevels)) levels_.resize(kMaxLevels);
+  Real theta = kTheta;
+  size_t nnz_total = a.col.size();
+  Index rows_total = a.n;
+  while (op(nlev_).n > kCoarsest && nlev_ < kMaxLevels) {
+    const CsrMatrix& af = op(nlev_);
+    strength(af, theta, strong_);
+    const Index nc = aggregate(af, strong_, agg_, first_pass_);
+    // Stalled coarsening (less than a 20 % reduction) would only add cost.
+    if (nc == 0 || static_cast<double>(nc) > 0.8 * af.n) break;
+    Level& L = levels_[static_cast<size_t>(nlev_)];
+    smoothed_prolongator(af, strong_, agg_, nc, dfilt_, marker_, L.p);
+    transpose(L.p, nc, L.r);
+    multiply(af, L.p, nc, marker_, ap_, false);
+    multiply(L.r, ap_, nc, marker_, L.a, true);
+    ++nlev_;
+    nnz_total += L.a.col.size();
+    rows_total += L.a.n;
+    theta *= 0.5;
+  }
+  coarse_factor(op(nlev_));
+  xw_.resize(static_cast<size_t>(nlev_) + 1);
+  bw_.resize(static_cast<size_t>(nlev_) + 1);
+  tw_.resize(static_cast<size_t>(nlev_) + 1);
+  for (int l = 0; l <= nlev_; ++l) {
+    const auto sz = static_cast<size_t>(op(l).n);
+    xw_[l].resize(sz);
+    bw_[l].resize(sz);
+    tw_[l].resize(sz);
+  }
+  stats_.levels = nlev_ + 1;
+  stats_.coarsest = op(nlev_).n;
+  stats_.grid_complexity = a.n > 0 ? static_cast<double>(rows_total) / a.n : 0.0;
+  stats_.operator_complexity =
+      a.col.empty() ? 0.0 : static_cast<double>(nnz_total) / static_cast<double>(a.col.size());
+}
+
+void Amg::coarse_factor(const CsrMatrix& a) {
+  chol_n_ = 0;
+  chol_.clear();
+  const Index n = a.n;
+  if (n > kDenseMax) return;
+  chol_n_ = n;
+  chol_.assign(static_cast<size_t>(n) * n, 0.0);
+  auto at = [&](Index i, Index j) -> Real& { return chol_[static_cast<size_t>(i) * n + j]; };
+  for (Index i = 0; i < n; ++i)
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k)
+      if (a.col[k] <= i) at(i, a.col[k]) += a.val[k];
+  for (Index j = 0; j < n; ++j) {
+    Real d = at(j, j);
+    for (Index k = 0; k < j; ++k) d -= at(j, k) * at(j, k);
+    // The coarse operator is SPD; a pivot lost to round-off is replaced by a small positive one.
+    d = std::sqrt(std::max(d, 1e-12 * std::abs(a.diag[j]) + 1e-300));
+    at(j, j) = d;
+    for (Index i = j + 1; i < n; ++i) {
+      Real s = at(i, j);
+      for (Index k = 0; k < j; ++k) s -= at(i, k) * at(j, k);
+      at(i, j) = s / d;
+    }
+  }
+}
+
+void Amg::coarse_solve(const std::vector<Real>& b, std::vector<Real>& x) const {
+  const CsrMatrix& a = op(nlev_);
+  if (chol_n_ != a.n) {  // large coarsest level: symmetric Gauss-Seidel sweeps from 0
+    std::fill(x.begin(), x.end(), 0.0);
+    for (int s = 0; s < kCoarseSweeps; ++s) {
+      gauss_seidel_forward(a, b, x);
+      gauss_seidel_backward(a, b, x);
+    }
+    return;
+  }
+  const Index n = chol_n_;
+  auto at = [&](Index i, Index j) { return chol_[static_cast<size_t>(i) * n + j]; };
+  for (Index i = 0; i < n; ++i) {
+    Real s = b[i];
+    for (Index k = 0; k < i; ++k) s -= at(i, k) * x[k];
+    x[i] = s / at(i, i);
+  }
+  for (Index i = n - 1; i >= 0; --i) {
+    Real s = x[i];
+    for (Index k = i + 1; k < n; ++k) s -= at(k, i) * x[k];
+    x[i] = s / at(i, i);
+  }
+}
+
+void Amg::cycle(int l, const std::vector<Real>& b, std::vector<Real>& x) {
+  if (l == nlev_) {
+    coarse_solve(b, x);
+    return;
+  }
+  const CsrMatrix& a = op(l);
+  const Level& L = levels_[static_cast<size_t>(l)];
+  std::fill(x.begin(), x.end(), 0.0);
+  gauss_seidel_forward(a, b, x);
+  std::vector<Real>& t = tw_[l];
+  a.multiply(x, t);
+  par::for_each(a.n, [&](Index i) { t[i] = b[i] - t[i]; });
+  L.r.multiply(t, bw_[l + 1]);
+  cycle(l + 1, bw_[l + 1], xw_[l + 1]);
+  const std::vector<Real>& xc = xw_[l + 1];
+  par::for_each(a.n, [&](Index i) {
+    Real s = 0.0;
+    for (Index k = L.p.offset[i]; k < L.p.offset[i + 1]; ++k) s += L.p.val[k] * xc[L.p.col[k]];
+    x[i] += s;
+  });
+  gauss_seidel_backward(a, b, x);
+}
+
+void Amg::apply(const std::vector<Real>& r, std::vector<Real>& z) {
+  z.resize(r.size());
+  cycle(0, r, z);
+}
+
+}  // namespace talus::pressure

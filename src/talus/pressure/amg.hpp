@@ -1,0 +1,73 @@
+#pragma once
+// Smoothed-aggregation algebraic multigrid (after Vanek, Mandel & Brezina 1996) as a
+// preconditioner of conjugate gradients for the symmetric positive definite PPE matrix.
+//
+// Setup, per level: strong connections |a_ij| >= theta sqrt(a_ii a_jj) (theta halves on each
+// coarser level); greedy aggregation (a root and its free strong neighbours, then every left-over
+// node joins the first-pass aggregate it is most strongly tied to); tentative prolongation
+// constant on each aggregate (the near null space of a Poisson operator); one damped-Jacobi sweep
+// on the filtered matrix (weak entries lumped onto the diagonal) smooths it,
+//   P = (I - omega D_F^-1 A_F) P_tent,  omega = 4 / (3 rho),  rho <= Gershgorin bound of D_F^-1
+//   A_F;
+// Galerkin coarse operator A_c = P^T A P. Coarsening stops at kCoarsest unknowns (or when it
+// stalls); the coarsest level is solved by dense Cholesky.
+//
+// Application: one V(1,1) cycle with a forward Gauss-Seidel sweep before and a backward sweep
+// after the coarse correction. The backward sweep is the adjoint of the forward one, and the
+// coarsest solve is exact, so the preconditioner is symmetric positive definite and CG stays
+// valid. Setup and cycle are serial apart from matrix-vector products (par::for_each), so the
+// result is bit for bit the same for a given thread count.
+#include <cstdint>
+#include <vector>
+
+#include "talus/core/types.hpp"
+#include "talus/pressure/csr_matrix.hpp"
+
+namespace talus::pressure {
+
+struct AmgStats {
+  int levels = 0;                  // including the fine level
+  Index coarsest = 0;              // unknowns on the coarsest level
+  double grid_complexity = 0;      // sum of unknowns over levels / fine unknowns
+  double operator_complexity = 0;  // sum of nonzeros over levels / fine nonzeros
+};
+
+class Amg {
+ public:
+  // Builds the hierarchy for a; a must stay alive and unchanged while apply() is used.
+  void setup(const CsrMatrix& a);
+  // z = M^-1 r (one V-cycle from z = 0); r and z have a.n entries.
+  void apply(const std::vector<Real>& r, std::vector<Real>& z);
+  const AmgStats& stats() const { return stats_; }
+
+  static constexpr Index kCoarsest = 100;  // stop coarsening at this many unknowns
+  static constexpr Real kTheta = 0.08;     // strength threshold on the fine level
+
+ private:
+  struct Level {  // the transfer from level l to l + 1 and the operator of level l + 1
+    CsrMatrix p;  // prolongation, n_l x n_{l+1}
+    CsrMatrix r;  // restriction P^T, n_{l+1} x n_l
+    CsrMatrix a;  // A_{l+1} = P^T A_l P
+  };
+  const CsrMatrix& op(int l) const { return l == 0 ? *fine_ : levels_[l - 1].a; }
+  void cycle(int l, const std::vector<Real>& b, std::vector<Real>& x);
+  void coarse_factor(const CsrMatrix& a);
+  void coarse_solve(const std::vector<Real>& b, std::vector<Real>& x) const;
+
+  const CsrMatrix* fine_ = nullptr;
+  std::vector<Level> levels_;                    // levels_[0 .. nlev_ - 1] in use
+  int nlev_ = 0;                                 // coarse levels
+  std::vector<std::vector<Real>> xw_, bw_, tw_;  // per-level workspace
+  // Dense Cholesky factor of the coarsest operator (row-major lower triangle), or empty when the
+  // coarsest level is too large and is smoothed instead.
+  std::vector<Real> chol_;
+  Index chol_n_ = 0;
+  // Setup scratch.
+  std::vector<Index> agg_, first_pass_, marker_;
+  std::vector<std::uint8_t> strong_;
+  std::vector<Real> dfilt_;
+  CsrMatrix ap_;
+  AmgStats stats_;
+};
+
+}  // namespace talus::pressure

@@ -1,0 +1,180 @@
+// Smoothed-aggregation multigrid preconditioner: convergence, iteration counts that stay bounded
+// as the problem grows (where IC(0) grows like sqrt(N)), symmetry, agreement with IC(0).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "../lattice.hpp"
+#include "talus/pressure/ppe.hpp"
+
+using namespace talus;
+using config::Preconditioner;
+using pressure::CsrMatrix;
+
+namespace {
+// 5-point Laplacian on an m x m grid with Dirichlet boundary (unknowns interior only), h = 1.
+CsrMatrix poisson2d(Index m) {
+  CsrMatrix a;
+  a.n = m * m;
+  a.offset.push_back(0);
+  for (Index y = 0; y < m; ++y)
+    for (Index x = 0; x < m; ++x) {
+      const Index i = y * m + x;
+      auto add = [&](Index j, Real v) {
+        a.col.push_back(j);
+        a.val.push_back(v);
+      };
+      if (y > 0) add(i - m, -1.0);
+      if (x > 0) add(i - 1, -1.0);
+      add(i, 4.0);
+      if (x < m - 1) add(i + 1, -1.0);
+      if (y < m - 1) add(i + m, -1.0);
+      a.offset.push_back(static_cast<Index>(a.col.size()));
+      a.diag.push_back(4.0);
+    }
+  return a;
+}
+
+std::vector<Real> random_vector(Index n, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<Real> u(-1.0, 1.0);
+  std::vector<Real> v(static_cast<size_t>(n));
+  for (auto& x : v) x = u(gen);
+  return v;
+}
+
+Real dot(const std::vector<Real>& a, const std::vector<Real>& b) {
+  Real s = 0;
+  for (size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+pressure::SolveReport solve(const CsrMatrix& a, const std::vector<Real>& b, Preconditioner p,
+                            std::vector<Real>& x, Real tol = 1e-8) {
+  pressure::ConjugateGradient cg;
+  x.assign(b.size(), 0.0);
+  return cg.solve(a, b, x, {tol, 5000, p});
+}
+
+// The PPE matrix of an m x m particle block with its outer layer Dirichlet, as in the solver.
+CsrMatrix ppe_block(int m) {
+  const Real l0 = 0.01, re = 0.021;
+  const auto x = test::lattice<2>(m, l0);
+  NeighborSearch<2> search;
+  NeighborList nl;
+  search.build(x, re, nl);
+  const auto ref = kernel::lattice_reference<2>(l0, re);
+  const Index n = static_cast<Index>(x.size());
+  std::vector<config::Kind> kind(static_cast<size_t>(n), config::Kind::Fluid);
+  std::vector<Real> rho(static_cast<size_t>(n), 1000.0), nd(static_cast<size_t>(n), ref.n0);
+  std::vector<Vec<2>> u(static_cast<size_t>(n), Vec<2>::Zero());
+  std::vector<std::uint8_t> dir(static_cast<size_t>(n), 0);
+  for (Index i = 0; i < n; ++i) {
+    const int cx = i % m, cy = i / m;
+    dir[i] = (cx == 0 || cy == 0 || cx == m - 1 || cy == m - 1) ? 1 : 0;
+  }
+  config::Numerics num;
+  num.preconditioner = Preconditioner::Jacobi;
+  num.ppe_max_iterations = 1;  // only the assembled matrix is wanted
+  pressure::PressureSolver<2> ppe;
+  std::vector<Real> p(static_cast<size_t>(n), 0.0);
+  const ops::Support<2> s{x, nl, re * re, ref.n0, ref.lambda};
+  ppe.solve({s, kind, u, rho, nd, nd, dir, num, 1e-3}, p);
+  return ppe.matrix();
+}
+}  // namespace
+
+TEST(Amg, ConvergesOnPoissonAndIterationsStayBoundedWhileIc0Grows) {
+  // N = 32^2 -> 128^2 (16 x). A multigrid V-cycle reduces the error by a factor independent of
+  // the grid, so its iteration count may grow only mildly (aggregation is not perfectly
+  // uniform): < 1.5 x. IC(0)-preconditioned CG needs O(sqrt(cond)) = O(m) iterations, about
+  // 4 x here; asserting that it exceeds 1.5 x shows the bound separates the two.
+  int it_amg[2], it_ic[2];
+  const Index sizes[2] = {32, 128};
+  for (int k = 0; k < 2; ++k) {
+    const CsrMatrix a = poisson2d(sizes[k]);
+    const auto b = random_vector(a.n, 7);
+    std::vector<Real> x;
+    const auto rep = solve(a, b, Preconditioner::Amg, x);
+    ASSERT_TRUE(rep.converged) << "m = " << sizes[k];
+    // The reported residual is the true one.
+    std::vector<Real> ax;
+    a.multiply(x, ax);
+    Real r2 = 0;
+    for (Index i = 0; i < a.n; ++i) r2 += (b[i] - ax[i]) * (b[i] - ax[i]);
+    EXPECT_LE(std::sqrt(r2 / dot(b, b)), 1e-8 * (1 + 1e-6));
+    it_amg[k] = rep.iterations;
+    const auto ic = solve(a, b, Preconditioner::IncompleteCholesky, x);
+    ASSERT_TRUE(ic.converged);
+    it_ic[k] = ic.iterations;
+  }
+  EXPECT_LT(it_amg[1], 1.5 * it_amg[0]) << "AMG " << it_amg[0] << " -> " << it_amg[1];
+  EXPECT_GT(it_ic[1], 1.5 * it_ic[0]) << "IC(0) " << it_ic[0] << " -> " << it_ic[1];
+  // And multigrid needs fewer iterations than IC(0) at the larger size.
+  EXPECT_LT(it_amg[1], it_ic[1]);
+}
+
+TEST(Amg, PpeMatrixIterationsStayBounded) {
+  // The same property on the MPS pressure matrix (neighbours up to 2.1 l0, Dirichlet outer
+  // layer): particle blocks of 40^2 and 160^2 (16 x N).
+  int it[2];
+  const int sizes[2] = {40, 160};
+  for (int k = 0; k < 2; ++k) {
+    const CsrMatrix a = ppe_block(sizes[k]);
+    const auto b = random_vector(a.n, 11);
+    std::vector<Real> x;
+    const auto rep = solve(a, b, Preconditioner::Amg, x);
+    ASSERT_TRUE(rep.converged);
+    it[k] = rep.iterations;
+  }
+  EXPECT_LT(it[1], 1.5 * it[0]) << "AMG " << it[0] << " -> " << it[1];
+}
+
+TEST(Amg, SolutionEqualsIncompleteCholeskySolution) {
+  // Both solve to |r|/|b| <= 1e-10; the error of each is at most cond(A) |r|/|b| relative, and
+  // cond of the 64^2 Laplacian is about (2 * 65 / pi)^2 = 1.7e3, so they agree to ~4e-7; 1e-6.
+  const CsrMatrix a = poisson2d(64);
+  const auto b = random_vector(a.n, 3);
+  std::vector<Real> xa, xi;
+  ASSERT_TRUE(solve(a, b, Preconditioner::Amg, xa, 1e-10).converged);
+  ASSERT_TRUE(solve(a, b, Preconditioner::IncompleteCholesky, xi, 1e-10).converged);
+  Real d2 = 0;
+  for (size_t i = 0; i < xa.size(); ++i) d2 += (xa[i] - xi[i]) * (xa[i] - xi[i]);
+  EXPECT_LT(std::sqrt(d2 / dot(xi, xi)), 1e-6);
+}
+
+TEST(Amg, PreconditionerIsSymmetricPositiveDefinite) {
+  // CG needs M^-1 symmetric: (M^-1 u, v) = (u, M^-1 v) up to round-off (relative 1e-12 allows
+  // for the accumulation over a few thousand entries), and (u, M^-1 u) > 0. On the MPS matrix,
+  // whose hierarchy has several levels.
+  const CsrMatrix a = ppe_block(60);
+  pressure::Amg amg;
+  amg.setup(a);
+  EXPECT_GE(amg.stats().levels, 3);
+  const auto u = random_vector(a.n, 1), v = random_vector(a.n, 2);
+  std::vector<Real> mu, mv;
+  amg.apply(u, mu);
+  amg.apply(v, mv);
+  const Real uv = dot(mu, v), vu = dot(u, mv);
+  EXPECT_NEAR(uv, vu, 1e-12 * std::sqrt(dot(mu, mu) * dot(v, v)));
+  EXPECT_GT(dot(u, mu), 0.0);
+  EXPECT_GT(dot(v, mv), 0.0);
+}
+
+TEST(Amg, SetupOnANewMatrixForgetsTheOldOne) {
+  // The hierarchy's storage is reused from step to step: set up on a large matrix, then on a
+  // small one, the result must equal, bit for bit, a fresh setup on the small one.
+  const CsrMatrix big = ppe_block(50), small = ppe_block(30);
+  pressure::Amg reused, fresh;
+  reused.setup(big);
+  reused.setup(small);
+  fresh.setup(small);
+  const auto r = random_vector(small.n, 5);
+  std::vector<Real> z1, z2;
+  reused.apply(r, z1);
+  fresh.apply(r, z2);
+  ASSERT_EQ(z1.size(), z2.size());
+  for (size_t i = 0; i < z1.size(); ++i) ASSERT_EQ(z1[i], z2[i]) << i;
+  EXPECT_EQ(reused.stats().levels, fresh.stats().levels);
+}
