@@ -182,6 +182,35 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, std::vector<In
       if (c.col[k] == i) c.diag[i] = c.val[k];
 }
 
+// Forward Gauss-Seidel from x = 0, x = (D + L)^-1 b, and the residual it leaves,
+// t = b - A x = -U x (exact in exact arithmetic: (D + L) x = b): one pass over the matrix for
+// what would otherwise be a sweep and a product.
+template <class Split>
+void presmooth(const Split& s, const std::vector<Real>& b, std::vector<Real>& x,
+               std::vector<Real>& t) {
+  const Index n = static_cast<Index>(s.inv_diag.size());
+  for (Index i = 0; i < n; ++i) {
+    Real v = b[i];
+    for (Index k = s.offset[i]; k < s.mid[i]; ++k) v -= s.val[k] * x[s.col[k]];
+    x[i] = v * s.inv_diag[i];
+  }
+  par::for_each(n, [&](Index i) {
+    Real v = 0.0;
+    for (Index k = s.mid[i]; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
+    t[i] = v;
+  });
+}
+
+// Backward Gauss-Seidel sweep on x (the adjoint of the forward sweep).
+template <class Split>
+void postsmooth(const Split& s, const std::vector<Real>& b, std::vector<Real>& x) {
+  for (Index i = static_cast<Index>(s.inv_diag.size()) - 1; i >= 0; --i) {
+    Real v = b[i];
+    for (Index k = s.offset[i]; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
+    x[i] = v * s.inv_diag[i];
+  }
+}
+
 void gauss_seidel_forward(const CsrMatrix& a, const std::vector<Real>& b, std::vector<Real>& x) {
   for (Index i = 0; i < a.n; ++i) {
     Real s = b[i];
@@ -228,6 +257,33 @@ void Amg::setup(const CsrMatrix& a) {
     theta *= 0.5;
   }
   coarse_factor(op(nlev_));
+  split_.resize(static_cast<size_t>(nlev_));
+  for (int l = 0; l < nlev_; ++l) {
+    const CsrMatrix& m = op(l);
+    Split& s = split_[static_cast<size_t>(l)];
+    s.offset.resize(static_cast<size_t>(m.n) + 1);
+    s.mid.resize(static_cast<size_t>(m.n));
+    s.inv_diag.resize(static_cast<size_t>(m.n));
+    s.col.resize(m.col.size());
+    s.val.resize(m.col.size());
+    Index w = 0;
+    s.offset[0] = 0;
+    for (Index i = 0; i < m.n; ++i) {
+      for (Index k = m.offset[i]; k < m.offset[i + 1]; ++k)
+        if (m.col[k] < i) {
+          s.col[w] = m.col[k];
+          s.val[w++] = m.val[k];
+        }
+      s.mid[i] = w;
+      for (Index k = m.offset[i]; k < m.offset[i + 1]; ++k)
+        if (m.col[k] > i) {
+          s.col[w] = m.col[k];
+          s.val[w++] = m.val[k];
+        }
+      s.offset[i + 1] = w;
+      s.inv_diag[i] = 1.0 / m.diag[i];
+    }
+  }
   xw_.resize(static_cast<size_t>(nlev_) + 1);
   bw_.resize(static_cast<size_t>(nlev_) + 1);
   tw_.resize(static_cast<size_t>(nlev_) + 1);
@@ -300,11 +356,9 @@ void Amg::cycle(int l, const std::vector<Real>& b, std::vector<Real>& x) {
   }
   const CsrMatrix& a = op(l);
   const Level& L = levels_[static_cast<size_t>(l)];
-  std::fill(x.begin(), x.end(), 0.0);
-  gauss_seidel_forward(a, b, x);
+  const Split& s = split_[static_cast<size_t>(l)];
   std::vector<Real>& t = tw_[l];
-  a.multiply(x, t);
-  par::for_each(a.n, [&](Index i) { t[i] = b[i] - t[i]; });
+  presmooth(s, b, x, t);
   L.r.multiply(t, bw_[l + 1]);
   cycle(l + 1, bw_[l + 1], xw_[l + 1]);
   const std::vector<Real>& xc = xw_[l + 1];
@@ -313,7 +367,7 @@ void Amg::cycle(int l, const std::vector<Real>& b, std::vector<Real>& x) {
     for (Index k = L.p.offset[i]; k < L.p.offset[i + 1]; ++k) s += L.p.val[k] * xc[L.p.col[k]];
     x[i] += s;
   });
-  gauss_seidel_backward(a, b, x);
+  postsmooth(s, b, x);
 }
 
 void Amg::apply(const std::vector<Real>& r, std::vector<Real>& z) {

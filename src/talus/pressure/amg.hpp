@@ -7,16 +7,18 @@
 // node joins the first-pass aggregate it is most strongly tied to); tentative prolongation
 // constant on each aggregate (the near null space of a Poisson operator); one damped-Jacobi sweep
 // on the filtered matrix (weak entries lumped onto the diagonal) smooths it,
-//   P = (I - omega D_F^-1 A_F) P_tent,  omega = 4 / (3 rho),  rho <= Gershgorin bound of D_F^-1
-//   A_F;
-// Galerkin coarse operator A_c = P^T A P. Coarsening stops at kCoarsest unknowns (or when it
-// stalls); the coarsest level is solved by dense Cholesky.
+//   P = (I - omega D_F^-1 A_F) P_tent,  omega = 4 / (3 rho),
+// rho the Gershgorin bound of the spectral radius of D_F^-1 A_F;
+// Galerkin coarse operator A_c = P^T A P (P^T A_F P, sparser, was tried: at the paper size it
+// took 23 instead of 10 iterations per step over a run). Coarsening stops at kCoarsest unknowns
+// (or when it stalls); the coarsest level is solved by dense Cholesky.
 //
 // Application: one V(1,1) cycle with a forward Gauss-Seidel sweep before and a backward sweep
-// after the coarse correction. The backward sweep is the adjoint of the forward one, and the
-// coarsest solve is exact, so the preconditioner is symmetric positive definite and CG stays
-// valid. Setup and cycle are serial apart from matrix-vector products (par::for_each), so the
-// result is bit for bit the same for a given thread count.
+// after the coarse correction. The backward sweep is the adjoint of the forward one and every
+// coarse operator is symmetric positive definite and solved the same way (exactly on the
+// coarsest level), so the preconditioner is symmetric positive definite and CG stays valid. Setup
+// and cycle are serial apart from matrix-vector products (par::for_each), so the result is bit for
+// bit the same for a given thread count.
 #include <cstdint>
 #include <vector>
 
@@ -49,6 +51,14 @@ class Amg {
     CsrMatrix r;  // restriction P^T, n_{l+1} x n_l
     CsrMatrix a;  // A_{l+1} = P^T A_l P
   };
+  // Off-diagonal entries of a level's operator, each row's j < i part first (original order
+  // within each part), and the inverse diagonal: what the Gauss-Seidel sweeps read.
+  struct Split {
+    std::vector<Index> offset,
+        mid;  // row i: lower part [offset[i], mid[i]), upper to offset[i+1]
+    std::vector<Index> col;
+    std::vector<Real> val, inv_diag;
+  };
   const CsrMatrix& op(int l) const { return l == 0 ? *fine_ : levels_[l - 1].a; }
   void cycle(int l, const std::vector<Real>& b, std::vector<Real>& x);
   void coarse_factor(const CsrMatrix& a);
@@ -57,6 +67,7 @@ class Amg {
   const CsrMatrix* fine_ = nullptr;
   std::vector<Level> levels_;                    // levels_[0 .. nlev_ - 1] in use
   int nlev_ = 0;                                 // coarse levels
+  std::vector<Split> split_;                     // per level except the coarsest
   std::vector<std::vector<Real>> xw_, bw_, tw_;  // per-level workspace
   // Dense Cholesky factor of the coarsest operator (row-major lower triangle), or empty when the
   // coarsest level is too large and is smoothed instead.
