@@ -294,6 +294,7 @@ TEST(CaseReader, ReadsEveryNumericsWord) {
   EXPECT_EQ(c.numerics.compressibility_rhs, CompressibilityRhs::None);
   EXPECT_EQ(c.numerics.gradient, Gradient::Standard);
   EXPECT_EQ(c.numerics.preconditioner, Preconditioner::IncompleteCholesky);
+  EXPECT_EQ(Numerics{}.preconditioner, Preconditioner::Amg);  // the word above is not the default
   ASSERT_TRUE(c.numerics.dt_fixed.has_value());
   EXPECT_DOUBLE_EQ(*c.numerics.dt_fixed, 2e-4);
 }
