@@ -34,7 +34,8 @@ PY
   echo
   echo "Written by \`make bench\` on $(date -u +%Y-%m-%d): $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), median of $reps runs (min-max in brackets)."
   echo
-  echo "paper/fluid2 to t = 1 s with a fixed dt of 2e-4 s (5 000 steps), one output frame at the end."
+  echo "paper/fluid2 to t = 1 s with a fixed dt of 2e-4 s (5 000 steps), one output frame at the end;"
+  echo "the default preconditioner (amg) unless the label names another (ic0: incomplete-cholesky)."
   echo "Reference: three open-source MPS codes need 76-130 s (15-26 ms per step) for this run on this machine (issue 2)."
   echo
   echo "| case | threads | particles | steps | wall s | ms/step | particle-steps/s | PPE it/step | PPE share |"
@@ -44,8 +45,8 @@ PY
   done
   row 1 fluid2-jacobi cases/paper/fluid2.yaml --end-time 1 --output-interval 1 --set numerics.dt_fixed=2e-4 \
     --set numerics.preconditioner=jacobi
-  row 1 fluid2-amg cases/paper/fluid2.yaml --end-time 1 --output-interval 1 --set numerics.dt_fixed=2e-4 \
-    --set numerics.preconditioner=amg
+  row 1 fluid2-ic0 cases/paper/fluid2.yaml --end-time 1 --output-interval 1 --set numerics.dt_fixed=2e-4 \
+    --set numerics.preconditioner=incomplete-cholesky
   echo
   echo "paper/fluid2 to t = 1 s with the adaptive time step (Courant 0.2, dt_max 1e-3 s):"
   echo
@@ -54,8 +55,8 @@ PY
   for t in 1 2; do
     row "$t" fluid2-adaptive cases/paper/fluid2.yaml --end-time 1 --output-interval 1
   done
-  row 1 fluid2-adaptive-amg cases/paper/fluid2.yaml --end-time 1 --output-interval 1 \
-    --set numerics.preconditioner=amg
+  row 1 fluid2-adaptive-ic0 cases/paper/fluid2.yaml --end-time 1 --output-interval 1 \
+    --set numerics.preconditioner=incomplete-cholesky
   OMP_NUM_THREADS=1 "$build/bench/talus_bench" --benchmark_repetitions=3 \
     --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
     --benchmark_out="$out/bench.json" --benchmark_out_format=json > "$out/bench.txt" 2>&1
