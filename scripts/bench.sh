@@ -35,13 +35,14 @@ PY
   echo "Written by \`make bench\` on $(date -u +%Y-%m-%d): $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), median of $reps runs (min-max in brackets)."
   echo
   echo "paper/fluid2 to t = 1 s with a fixed dt of 2e-4 s (5 000 steps), one output frame at the end;"
-  echo "the default preconditioner (amg) unless the label names another (ic0: incomplete-cholesky)."
+  echo "the label names the preconditioner (ic0: incomplete-cholesky, the default)."
   echo "Reference: three open-source MPS codes need 76-130 s (15-26 ms per step) for this run on this machine (issue 2)."
   echo
   echo "| case | threads | particles | steps | wall s | ms/step | particle-steps/s | PPE it/step | PPE share |"
   echo "|---|---|---|---|---|---|---|---|---|"
   for t in 1 2; do
-    row "$t" fluid2 cases/paper/fluid2.yaml --end-time 1 --output-interval 1 --set numerics.dt_fixed=2e-4
+    row "$t" fluid2-amg cases/paper/fluid2.yaml --end-time 1 --output-interval 1 --set numerics.dt_fixed=2e-4 \
+      --set numerics.preconditioner=amg
   done
   row 1 fluid2-jacobi cases/paper/fluid2.yaml --end-time 1 --output-interval 1 --set numerics.dt_fixed=2e-4 \
     --set numerics.preconditioner=jacobi
@@ -53,7 +54,8 @@ PY
   echo "| case | threads | particles | steps | wall s | ms/step | particle-steps/s | PPE it/step | PPE share |"
   echo "|---|---|---|---|---|---|---|---|---|"
   for t in 1 2; do
-    row "$t" fluid2-adaptive cases/paper/fluid2.yaml --end-time 1 --output-interval 1
+    row "$t" fluid2-adaptive-amg cases/paper/fluid2.yaml --end-time 1 --output-interval 1 \
+      --set numerics.preconditioner=amg
   done
   row 1 fluid2-adaptive-ic0 cases/paper/fluid2.yaml --end-time 1 --output-interval 1 \
     --set numerics.preconditioner=incomplete-cholesky

@@ -100,9 +100,9 @@ struct Numerics {
   double dt_max = 1.0e-3;                    // s
   double dt_min = 1.0e-7;                    // s, below this the run stops
   std::optional<double> dt_fixed;            // s, fixed step (benchmarks); Courant still checked
-  // Smoothed-aggregation AMG: 10 it/step on fluid2 against 34 for IC(0) and 147 for Jacobi, and
-  // about as many at 100 x the particles (docs/method-choices.md).
-  Preconditioner preconditioner = Preconditioner::Amg;
+  // IC(0): 31 it/step on fluid2 (Jacobi 118). amg needs 10, and 10-15 up to 480k particles; per
+  // step it ties with IC(0) at the paper size and wins from ~10k particles (method-choices.md).
+  Preconditioner preconditioner = Preconditioner::IncompleteCholesky;
   double ppe_tolerance = 1.0e-8;  // -, relative residual |r|/|b|
   int ppe_max_iterations = 2000;
   int max_lost_particles = 0;                     // moving particles that may leave the domain
