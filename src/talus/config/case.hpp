@@ -60,7 +60,7 @@ enum class SourceTerm { Mixed, Density };                  // PPE source (method
 enum class DensityAt { StepStart, Predicted };             // which n enters the mixed source
 enum class Gradient { Standard, Corrected };               // pressure gradient (method 4, 10.1)
 enum class CompressibilityRhs { None, PreviousPressure };  // alpha P^n term on the RHS
-enum class Preconditioner { Jacobi, IncompleteCholesky };
+enum class Preconditioner { Jacobi, IncompleteCholesky, Amg };
 enum class OnTrouble { Stop, Warn };  // what a run does when a limit is passed
 
 // Friction of solid particles (method.md 7; docs/solid-model.md has the measured effect of each).
@@ -113,9 +113,10 @@ struct Numerics {
   double dt_max = 1.0e-3;                    // s
   double dt_min = 1.0e-7;                    // s, below this the run stops
   std::optional<double> dt_fixed;            // s, fixed step (benchmarks); Courant still checked
-  Preconditioner preconditioner =
-      Preconditioner::IncompleteCholesky;  // IC(0): 34 vs 147 it (fluid2)
-  double ppe_tolerance = 1.0e-8;           // -, relative residual |r|/|b|
+  // IC(0): 31 it/step on fluid2 (Jacobi 118). amg needs 10, and 10-15 up to 480k particles; per
+  // step it ties with IC(0) at the paper size and wins from ~10k particles (method-choices.md).
+  Preconditioner preconditioner = Preconditioner::IncompleteCholesky;
+  double ppe_tolerance = 1.0e-8;  // -, relative residual |r|/|b|
   int ppe_max_iterations = 2000;
   OnTrouble on_ppe_failure = OnTrouble::Stop;        // not converged at the cap: stop or warn
   OnTrouble on_courant_violation = OnTrouble::Stop;  // dt_fixed above Courant 1, 10 steps

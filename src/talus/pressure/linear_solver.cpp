@@ -68,10 +68,14 @@ void ConjugateGradient::factor_ic0(const CsrMatrix& a) {
 }
 
 void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r,
-                                             std::vector<Real>& z, config::Preconditioner p) const {
+                                             std::vector<Real>& z, config::Preconditioner p) {
   const Index n = a.n;
   if (p == config::Preconditioner::Jacobi) {
     par::for_each(n, [&](Index i) { z[i] = r[i] / a.diag[i]; });
+    return;
+  }
+  if (p == config::Preconditioner::Amg) {
+    amg_.apply(r, z);
     return;
   }
   // Forward solve L y = r, then backward L^T z = y (serial; the factor is sequential).
@@ -106,6 +110,11 @@ std::vector<std::pair<Index, Real>> largest_residual_rows(const CsrMatrix& a,
   return rows;
 }
 
+void ConjugateGradient::prepare(const CsrMatrix& a, config::Preconditioner p) {
+  if (p == config::Preconditioner::IncompleteCholesky) factor_ic0(a);
+  if (p == config::Preconditioner::Amg) amg_.setup(a);
+}
+
 SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>& b,
                                      std::vector<Real>& x, const SolverOptions& opt) {
   SolveReport rep;
@@ -122,7 +131,7 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
     rep.converged = true;
     return rep;
   }
-  if (opt.preconditioner == config::Preconditioner::IncompleteCholesky) factor_ic0(a);
+  prepare(a, opt.preconditioner);
   a.multiply(x, q_);
   par::for_each(n, [&](Index i) { r_[i] = b[i] - q_[i]; });
   Real rnorm = std::sqrt(dot(r_, r_));
