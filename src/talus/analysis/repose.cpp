@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <unordered_map>
 #include <stdexcept>
 
 namespace talus::analysis {
@@ -40,11 +41,58 @@ double angle(double slope) {
 }
 }  // namespace
 
-ReposeResult repose_angle(const std::vector<double>& xs, const std::vector<double>& ys,
+namespace {
+// Particles of the deposit: the largest group of particles linked by distances below 1.5 l0.
+// Strays (thrown out of the pile, or a few left stuck high on a wall) would otherwise set the
+// deposit's height or its toe on their own.
+std::vector<char> in_deposit(const std::vector<double>& xs, const std::vector<double>& ys,
+                             double l0) {
+  const double reach = 1.5 * l0;
+  auto cell = [&](double v) { return static_cast<long long>(std::floor(v / reach)); };
+  auto key = [](long long a, long long b) { return a * 1000003LL + b; };
+  std::unordered_map<long long, std::vector<size_t>> grid;
+  for (size_t i = 0; i < xs.size(); ++i) grid[key(cell(xs[i]), cell(ys[i]))].push_back(i);
+  std::vector<size_t> parent(xs.size());
+  for (size_t i = 0; i < xs.size(); ++i) parent[i] = i;
+  auto root = [&](size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (size_t i = 0; i < xs.size(); ++i)
+    for (long long a = -1; a <= 1; ++a)
+      for (long long b = -1; b <= 1; ++b) {
+        const auto it = grid.find(key(cell(xs[i]) + a, cell(ys[i]) + b));
+        if (it == grid.end()) continue;
+        for (size_t j : it->second) {
+          const double dx = xs[j] - xs[i], dy = ys[j] - ys[i];
+          if (j > i && dx * dx + dy * dy < reach * reach) parent[root(j)] = root(i);
+        }
+      }
+  std::unordered_map<size_t, size_t> size;
+  size_t best = 0, best_size = 0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    const size_t r = root(i), n = ++size[r];
+    if (n > best_size || (n == best_size && r < best)) best = r, best_size = n;
+  }
+  std::vector<char> keep(xs.size(), 0);
+  for (size_t i = 0; i < xs.size(); ++i) keep[i] = root(i) == best;
+  return keep;
+}
+}  // namespace
+
+ReposeResult repose_angle(const std::vector<double>& xs_all, const std::vector<double>& ys_all,
                           const ReposeOptions& opt) {
-  if (xs.empty()) throw std::invalid_argument("repose: no solid particles");
+  if (xs_all.empty()) throw std::invalid_argument("repose: no solid particles");
   const double l0 = opt.l0;
-  const double xmin = *std::min_element(xs.begin(), xs.end());
+  const auto keep = in_deposit(xs_all, ys_all, l0);
+  std::vector<double> xs, ys;
+  for (size_t i = 0; i < xs_all.size(); ++i)
+    if (keep[i]) {
+      xs.push_back(xs_all[i]);
+      ys.push_back(ys_all[i]);
+    }
+  const int strays = static_cast<int>(xs_all.size() - xs.size());
+    const double xmin = *std::min_element(xs.begin(), xs.end());
   const double xmax = *std::max_element(xs.begin(), xs.end());
   const int bins = static_cast<int>(std::floor((xmax - xmin) / l0)) + 1;
   std::vector<double> top(static_cast<size_t>(bins), -1e300);
@@ -59,6 +107,7 @@ ReposeResult repose_angle(const std::vector<double>& xs, const std::vector<doubl
   while (a > 0 && top[a - 1] > -1e299) --a;
   while (b < bins - 1 && top[b + 1] > -1e299) ++b;
   ReposeResult r;
+  r.strays = strays;
   r.height = top[peak];
   for (int k = a; k <= b; ++k) r.profile.push_back({xmin + k * l0, top[k]});
   r.toe_x = xmin + b * l0 + 0.5 * l0;

@@ -31,6 +31,7 @@ struct ReposeResult {
   double r2 = 0.0;                    // coefficient of determination of the fit
   int fit_points = 0;
   bool wedge = false;  // a straight slope: r2 >= 0.95 and at least 5 fit points
+  int strays = 0;      // particles left out: not linked to the deposit within 1.5 l0
   std::vector<std::array<double, 2>> profile;  // (x bin centre, h) over the deposit
 };
 

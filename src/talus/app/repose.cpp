@@ -76,6 +76,9 @@ int repose(const std::string& dir, std::optional<double> at_time) {
       "  deposit height   {:.4f} m  ({:.3f} L0)\n  toe               {:.4f} m  "
       "(runout (Lf - L0)/L0 = {:.3f})\n",
       r.height, r.height / width0, r.toe_x, runout);
+  if (r.strays > 0)
+    fmt::print("  left out         {} stray particles (apart from the deposit by 1.5 l0 or more)\n",
+               r.strays);
   if (!r.wedge)
     fmt::print(
         "  warning: the profile is not a straight wedge (r^2 {:.3f}, {} points): the angle is "
@@ -90,7 +93,7 @@ int repose(const std::string& dir, std::optional<double> at_time) {
   j["fit"].set("from_fraction", opt.lo).set("to_fraction", opt.hi).set("x0_m", r.fit_x0);
   j["fit"].set("x1_m", r.fit_x1).set("points", r.fit_points).set("r2", r.r2);
   j.set("wedge", r.wedge).set("height_m", r.height).set("height_over_L0", r.height / width0);
-  j.set("toe_x_m", r.toe_x).set("runout", runout);
+  j.set("toe_x_m", r.toe_x).set("runout", runout).set("strays", r.strays);
   io::Json prof = io::Json::array();
   for (const auto& [x, h] : r.profile) {
     io::Json p = io::Json::array();

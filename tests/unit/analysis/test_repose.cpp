@@ -68,3 +68,22 @@ TEST(Repose, FlatLayerHasNoAngle) {
   const auto r = analysis::repose_angle(xs, ys, options());
   EXPECT_LT(std::abs(r.angle_deg), 3.0);
 }
+
+// A stray particle (thrown out of the pile, or stuck alone high on a wall) is left out: it sets
+// neither the height nor the toe, and the angle is that of the deposit.
+TEST(Repose, StrayParticlesAreLeftOut) {
+  const double t = std::tan(25.0 * std::numbers::pi / 180.0);
+  const double h0 = 0.2 * t + 0.01;
+  std::vector<double> xs, ys;
+  deposit([&](double x) { return std::max(0.0, h0 - t * x); }, h0 / t, xs, ys);
+  const auto clean = analysis::repose_angle(xs, ys, options());
+  xs.push_back(0.0025);  // alone on the wall, far above the pile
+  ys.push_back(0.45);
+  xs.push_back(0.9);  // thrown far beyond the toe
+  ys.push_back(0.0025);
+  const auto r = analysis::repose_angle(xs, ys, options());
+  EXPECT_EQ(r.strays, 2);
+  EXPECT_EQ(r.angle_deg, clean.angle_deg);
+  EXPECT_EQ(r.height, clean.height);
+  EXPECT_EQ(r.toe_x, clean.toe_x);
+}
