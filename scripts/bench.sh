@@ -59,6 +59,28 @@ PY
   done
   row 1 fluid2-adaptive-ic0 cases/paper/fluid2.yaml --end-time 1 --output-interval 1 \
     --set numerics.preconditioner=incomplete-cholesky
+  echo
+  echo "## Paper solid cases (issue 5)"
+  echo
+  echo "cases/paper/solid1.yaml and solid2.yaml run as shipped (adaptive dt; they stop once settled,"
+  echo "else at the end time of 4 s), 1 thread, one run each; shares of the summed phase times."
+  echo
+  echo "| case | particles | steps | end (s) | status | wall s | ms/step | friction share | overburden share | PPE share | neighbours share |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  for c in solid1 solid2; do
+    OMP_NUM_THREADS=1 "$talus" run "cases/paper/$c.yaml" --out "$out/$c" --force -q
+    $py - "$c" "$out/$c/run.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[2]))
+p = r["phase_times_s"]
+tot = sum(p.values())
+n = sum(r["particles"][k] for k in ("fluid", "solid", "wall", "dummy"))
+share = lambda k: f"{100 * p.get(k, 0) / tot:.0f} %"
+print(f"| {sys.argv[1]} | {n} | {r['steps']} | {r['end_time_s']:.2f} | {r['status']} | "
+      f"{r['wall_time_s']:.1f} | {r['ms_per_step']:.2f} | {share('friction')} | {share('overburden')} | "
+      f"{share('ppe_assemble_solve')} | {share('neighbors')} |")
+PY
+  done
   OMP_NUM_THREADS=1 "$build/bench/talus_bench" --benchmark_repetitions=3 \
     --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
     --benchmark_out="$out/bench.json" --benchmark_out_format=json > "$out/bench.txt" 2>&1

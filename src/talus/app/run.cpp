@@ -310,6 +310,8 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
       .set("density_surface", pt.density_surface)
       .set("ppe_assemble_solve", pt.ppe_assemble_solve)
       .set("corrector", pt.corrector)
+      .set("overburden", pt.overburden)
+      .set("friction", pt.friction)
       .set("diagnostics", pt.diagnostics);
   run.set("pressure", "gauge (0 at the free surface), Pa");
   run.set("status", exit_code != Ok ? "failed"

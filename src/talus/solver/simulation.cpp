@@ -163,12 +163,14 @@ void Simulation<D>::apply_friction(StepReport& rep, Real dt) {
   const auto t0 = Clock::now();
   const models::FrictionParams fp{case_cfg_.numerics.friction, case_cfg_.l0, re_};
   models::Friction<D>::overburden(ps_.x, ps_.kind, rho_, gravity_, fp, p_h_);
+  times_.overburden += since(t0);
+  const auto t1 = Clock::now();
   const auto fr =
       friction_.apply(nl_, ps_.kind, rho_, mu_, p_h_, accel_prev_.empty() ? nullptr : &accel_prev_,
                       &pressure_acc_, gravity_, fp, dt, ps_.x, ps_.u, &ps_.p);
   rep.friction_pairs = fr.pairs;
   rep.friction_sliding = fr.limited;
-  times_.friction += since(t0);
+  times_.friction += since(t1);
 }
 
 template <int D>
