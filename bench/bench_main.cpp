@@ -26,12 +26,12 @@ config::Case dam_break(int dim, int scale, config::Kind kind) {
     c.domain_min = {-0.05, -0.05, 0};
     c.domain_max = {1.05, 1.2, 0};
     c.tanks.push_back({"tank", {0, 0, 0}, {1.0, 0.6, 0}, 1, 2});
-    c.blocks.push_back({"m", {0, 0, 0}, {0.15, 0.3, 0}});
+    c.blocks.push_back({"m", {0, 0, 0}, {0.15, 0.3, 0}, {}});
   } else {
     c.domain_min = {-0.05, -0.05, -0.05};
     c.domain_max = {0.45, 0.15, 0.6};
     c.tanks.push_back({"tank", {0, 0, 0}, {0.4, 0.1, 0.3}, 1, 2});
-    c.blocks.push_back({"m", {0, 0, 0}, {0.1, 0.1, 0.2}});
+    c.blocks.push_back({"m", {0, 0, 0}, {0.1, 0.1, 0.2}, {}});
   }
   c.numerics.stabilising_viscosity = 1e-3;
   return c;
