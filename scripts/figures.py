@@ -323,7 +323,8 @@ def repose_sweep(args: argparse.Namespace) -> None:
     for run in args.runs:
         r = json.load(open(os.path.join(run, "repose.json")))
         mus.append(r["friction_coefficient"])
-        tans.append(math.tan(math.radians(r["angle_deg"])))
+        # A standing face (90 degrees) is drawn at the top of the plot.
+        tans.append(min(math.tan(math.radians(min(r["angle_deg"], 89.9))), 1e3))
         wedge.append(bool(r["wedge"]))
     mus, tans, wedge = np.array(mus), np.array(tans), np.array(wedge)
     fig, ax = plt.subplots(figsize=(5, 4.2), layout="constrained")
@@ -336,6 +337,9 @@ def repose_sweep(args: argparse.Namespace) -> None:
     ax.set_ylabel("measured tan(theta) (-)")
     ax.set_xlim(0, top)
     ax.set_ylim(0, top)
+    if (tans > top).any():
+        ax.plot(mus[tans > top], np.full((tans > top).sum(), 0.98 * top), "^", color="tab:red",
+                label="standing face (90 deg)")
     ax.legend(fontsize=8)
     ax.set_title(args.title, fontsize=10)
     _write(fig, args.out)

@@ -33,7 +33,8 @@ print("|---|---|---|---|---|---|---|---|---|---|")
 for d in sys.argv[1:]:
     r = json.load(open(d + "/repose.json"))
     mu = r["friction_coefficient"]
-    print(f"| {mu:.1f} | {r['time_s']:.2f} | {r['angle_deg']:.1f} | {math.degrees(math.atan(mu)):.1f} | {r['tan_theta_over_mu']:.2f} | "
+    ratio = r["tan_theta_over_mu"]  # null for a standing face
+    print(f"| {mu:.1f} | {r['time_s']:.2f} | {r['angle_deg']:.1f} | {math.degrees(math.atan(mu)):.1f} | {'-' if ratio is None else f'{ratio:.2f}'} | "
           f"{r['upper_angle_deg']:.1f} / {r['lower_angle_deg']:.1f} | {r['runout']:.2f} | {r['height_over_L0']:.2f} | "
           f"{'yes' if r['wedge'] else 'no'} | {r['max_solid_speed_m_s']:.2g} |")
 PY

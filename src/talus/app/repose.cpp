@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <limits>
 
 #include "talus/app/commands.hpp"
 #include "talus/core/error.hpp"
@@ -59,7 +60,10 @@ int repose(const std::string& dir, std::optional<double> at_time) {
       if (m.kind == config::Kind::Solid) return m.friction_coefficient;
     return 0.0;
   }();
-  const double tan_theta = std::tan(r.angle_deg * M_PI / 180.0);
+  // A standing face (no slope between 15 and 85 % of the height) has no finite tan(theta): inf,
+  // printed as such and written as null.
+  const double tan_theta = r.angle_deg >= 90.0 ? std::numeric_limits<double>::infinity()
+                                               : std::tan(r.angle_deg * M_PI / 180.0);
 
   fmt::print("repose of '{}' at t = {:.4f} s (largest solid speed {:.3g} m/s)\n", dir, frame.time,
              vmax);
