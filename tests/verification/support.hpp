@@ -47,6 +47,13 @@ inline double interp(const std::vector<double>& t, const std::vector<double>& y,
   return y.back();
 }
 
+// Advances sim step by step until its time reaches `end` (advance() does not step past it
+// unless the case fixes dt).
+template <int D>
+void run_to(Simulation<D>& sim, double end) {
+  while (sim.time() < end - 1e-12) sim.advance(end);
+}
+
 // Runs sim to `end`, calling sample(sim) at t = 0 and after the first step past every multiple
 // of `every` seconds (steps are not shortened to hit sample times, as in `talus run`).
 template <int D>

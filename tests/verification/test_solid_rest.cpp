@@ -41,7 +41,7 @@ Layer tilted_layer(double mu, double ratio) {
   std::vector<double> x0(static_cast<size_t>(ps.size()));
   for (Index i = 0; i < ps.size(); ++i) x0[i] = ps.x[i][0];
   const double end = 0.5;
-  while (sim.time() < end - 1e-12) sim.advance(end);
+  verify::run_to(sim, end);
   Layer out;
   int n = 0;
   for (Index i = 0; i < ps.size(); ++i)
@@ -86,9 +86,9 @@ TEST(SolidRest, ColumnInABoxStaysAtRest) {
   c.blocks.push_back({"soil", {0.0, 0.0, 0.0}, {0.15, 0.30, 0.0}, {}});
   Simulation<2> sim(c);
   const auto& ps = sim.particles();
-  while (sim.time() < 0.1 - 1e-12) sim.advance(0.1);
+  verify::run_to(sim, 0.1);
   const auto x1 = ps.x;
-  while (sim.time() < 1.1 - 1e-12) sim.advance(1.1);
+  verify::run_to(sim, 1.1);
   double creep = 0.0;
   for (Index i = 0; i < ps.size(); ++i)
     if (ps.kind[i] == config::Kind::Solid) creep = std::max(creep, (ps.x[i] - x1[i]).norm());
@@ -114,7 +114,7 @@ TEST(SolidRest, GateMovesAsPrescribed) {
   std::vector<double> y0(static_cast<size_t>(ps.size()));
   for (Index i = 0; i < ps.size(); ++i) y0[i] = ps.x[i][1];
   const auto ranges = geometry::block_id_ranges(c);
-  while (sim.time() < 0.4 - 1e-12) sim.advance(0.4);
+  verify::run_to(sim, 0.4);
   int gates = 0;
   for (Index i = 0; i < ps.size(); ++i) {
     const auto id = ps.id[i];

@@ -14,7 +14,7 @@ TEST(DamBreak3D, RunsToEndWithoutNaNOrLoss) {
   for (Index i = 0; i < n0; ++i)
     if (sim.particles().kind[i] == config::Kind::Fluid)
       front0 = std::max(front0, sim.particles().x[i][0]);
-  while (sim.time() < c.end_time - 1e-12) sim.advance(c.end_time);
+  verify::run_to(sim, c.end_time);
   EXPECT_NEAR(sim.time(), c.end_time, 1e-12);
   const auto& ps = sim.particles();
   EXPECT_EQ(ps.size(), n0);

@@ -146,22 +146,21 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
     }
     support_[i] = s;
   });
-  Real s_lat = 1.0;
   if (isotropic) {
     stress_.assign(static_cast<size_t>(n), 0.0);
-    // S on the lattice: the contacts below a particle of a perfect lattice, gravity along -z.
-    s_lat = 0.0;
-    const int m = static_cast<int>(std::ceil(par.options.contact_distance));
-    for (int a = -m; a <= m; ++a)
-      for (int b = -m; b <= m; ++b)
-        for (int c = (D == 3 ? -m : 0); c <= (D == 3 ? m : 0); ++c) {
-          const Real dz = D == 3 ? c : b;
-          const Real r2 = a * a + b * b + (D == 3 ? c * c : 0);
-          if (dz < 0 && r2 * par.l0 * par.l0 < contact2) s_lat += -dz / std::sqrt(r2);
-        }
     if (mode == config::PairLoad::Pressure) {
       if (!pressure || pressure->size() != static_cast<size_t>(n))
         throw std::logic_error("Friction::apply: pair_load pressure needs the pressure field");
+      // S on the lattice: the contacts below a particle of a perfect lattice, gravity along -z.
+      Real s_lat = 0.0;
+      const int m = static_cast<int>(std::ceil(par.options.contact_distance));
+      for (int a = -m; a <= m; ++a)
+        for (int b = -m; b <= m; ++b)
+          for (int c = (D == 3 ? -m : 0); c <= (D == 3 ? m : 0); ++c) {
+            const Real dz = D == 3 ? c : b;
+            const Real r2 = a * a + b * b + (D == 3 ? c * c : 0);
+            if (dz < 0 && r2 * par.l0 * par.l0 < contact2) s_lat += -dz / std::sqrt(r2);
+          }
       for (Index i = 0; i < n; ++i)
         if (takes_friction(kind[i]))
           stress_[i] = std::max<Real>((*pressure)[i], 0) / (par.l0 * s_lat);
@@ -183,20 +182,19 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
       const Vec<D> nij = (x[j] - x[i]) / r;
       const Real sn = nij.dot(up);
       Real load = 0.0;
-      if (isotropic) {
-        if (nl.r2[k] < contact2) {
-          // Solid-solid: the mean of the two. Solid-wall: the solid's stress, and only when the
-          // wall particle lies below it (a wall carries the solids resting on it; a solid beside
-          // a wall is not pressed onto it by its own weight). With the pressure, the mean.
-          const bool both = kind[i] == Kind::Solid && kind[j] == Kind::Solid;
-          if (both || mode == config::PairLoad::Pressure) {
-            load = 0.5 * (stress_[i] + stress_[j]);
-          } else {
-            const bool wall_below = kind[i] == Kind::Solid ? sn < -flat : sn > flat;
-            if (wall_below) load = kind[i] == Kind::Solid ? stress_[i] : stress_[j];
-          }
+      const bool contact = nl.r2[k] < contact2;
+      if (contact && isotropic) {
+        // Solid-solid: the mean of the two. Solid-wall: the solid's stress, and only when the
+        // wall particle lies below it (a wall carries the solids resting on it; a solid beside
+        // a wall is not pressed onto it by its own weight). With the pressure, the mean.
+        const bool both = kind[i] == Kind::Solid && kind[j] == Kind::Solid;
+        if (both || mode == config::PairLoad::Pressure) {
+          load = 0.5 * (stress_[i] + stress_[j]);
+        } else {
+          const bool wall_below = kind[i] == Kind::Solid ? sn < -flat : sn > flat;
+          if (wall_below) load = kind[i] == Kind::Solid ? stress_[i] : stress_[j];
         }
-      } else if (std::abs(sn) > flat && nl.r2[k] < contact2) {
+      } else if (contact && std::abs(sn) > flat) {
         const Index upper = sn > 0 ? j : i;  // the particle carried by this pair
         const Real s = support_[upper];
         if (kind[upper] == Kind::Solid && s > 0) {
