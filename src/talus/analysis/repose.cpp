@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <unordered_map>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace talus::analysis {
 
@@ -92,7 +92,7 @@ ReposeResult repose_angle(const std::vector<double>& xs_all, const std::vector<d
       ys.push_back(ys_all[i]);
     }
   const int strays = static_cast<int>(xs_all.size() - xs.size());
-    const double xmin = *std::min_element(xs.begin(), xs.end());
+  const double xmin = *std::min_element(xs.begin(), xs.end());
   const double xmax = *std::max_element(xs.begin(), xs.end());
   const int bins = static_cast<int>(std::floor((xmax - xmin) / l0)) + 1;
   std::vector<double> top(static_cast<size_t>(bins), -1e300);

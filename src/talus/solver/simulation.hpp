@@ -49,8 +49,8 @@ struct StepReport {
 
 // Wall time spent in each phase, seconds, accumulated over the run.
 struct PhaseTimes {
-  double friction = 0, overburden = 0, neighbors = 0, explicit_forces = 0, collision = 0, density_surface = 0,
-         ppe_assemble_solve = 0, corrector = 0, diagnostics = 0;
+  double friction = 0, overburden = 0, neighbors = 0, explicit_forces = 0, collision = 0,
+         density_surface = 0, ppe_assemble_solve = 0, corrector = 0, diagnostics = 0;
 };
 
 template <int D>
