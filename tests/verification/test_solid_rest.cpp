@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "support.hpp"
+#include "talus/analysis/repose.hpp"
 #include "talus/geometry/build.hpp"
 
 using namespace talus;
@@ -96,6 +97,51 @@ TEST(SolidRest, ColumnInABoxStaysAtRest) {
             << sim.last().max_solid_speed << " m/s\n";
   EXPECT_LT(creep, 0.1 * l0);
   EXPECT_LT(sim.last().max_solid_speed, 1e-4);
+}
+
+// The fitted slope of the solid particles of a 2D run.
+analysis::ReposeResult slope_of(const Simulation<2>& sim, double l0) {
+  const auto& ps = sim.particles();
+  std::vector<double> xs, ys;
+  for (Index i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == config::Kind::Solid) {
+      xs.push_back(ps.x[i][0]);
+      ys.push_back(ps.x[i][1]);
+    }
+  analysis::ReposeOptions opt;
+  opt.l0 = l0;
+  return analysis::repose_angle(xs, ys, opt);
+}
+
+// A wedge (staircase of lattice columns, 0.20 m high against the left wall, l0 = 10 mm, 20
+// layers) whose slope is below the friction angle, tan = 0.8 mu with mu = 0.4, stays at rest: the
+// slope changes by less than 0.5 degrees over 1 s (the settling test of method.md 8) and the
+// largest solid speed is below the settling threshold of 1e-3 m/s. It needs the friction warm
+// start: rebuilding the whole friction of a 20-layer pile within 20 sweeps every step left it
+// creeping at 6e-3 m/s, its top slumping (docs/solid-model.md).
+TEST(SolidRest, WedgeBelowTheFrictionAngleStaysAtRest) {
+  const double l0 = 0.01, mu = 0.4, tan_slope = 0.8 * mu, height = 0.2;
+  auto c = solid_case(l0, mu);
+  c.domain_min = {-0.05, -0.05, 0.0};
+  c.domain_max = {1.05, 0.5, 0.0};
+  c.tanks.push_back({"tank", {0.0, 0.0, 0.0}, {1.0, 0.4, 0.0}, 1, 2});
+  const double length = height / tan_slope;
+  for (int k = 0; (k + 0.5) * l0 < length; ++k) {
+    const double h = std::round(height * (1.0 - (k + 0.5) * l0 / length) / l0) * l0;
+    if (h >= l0) c.blocks.push_back({"soil", {k * l0, 0.0, 0.0}, {(k + 1) * l0, h, 0.0}, {}});
+  }
+  Simulation<2> sim(c);
+  const auto before = slope_of(sim, l0);
+  verify::run_to(sim, 1.0);
+  const auto after = slope_of(sim, l0);
+  std::cout << "wedge at tan = 0.8 mu: " << before.angle_deg << " -> " << after.angle_deg
+            << " deg, height " << before.height << " -> " << after.height << " m, max solid speed "
+            << sim.last().max_solid_speed << " m/s\n";
+  ASSERT_TRUE(before.wedge);
+  EXPECT_NEAR(before.angle_deg, std::atan(tan_slope) * 180 / M_PI, 1.0);
+  EXPECT_LT(std::abs(after.angle_deg - before.angle_deg), 0.5);
+  EXPECT_LT(sim.last().max_solid_speed, 1e-3);
+  EXPECT_EQ(sim.lost_total(), 0);
 }
 
 // A gate (wall block with a motion) moves by velocity x (stop - start) and then stays; the

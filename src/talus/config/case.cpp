@@ -109,6 +109,16 @@ const char* to_string(OnTrouble v) {
   return "?";
 }
 
+const char* to_string(FrictionOrdering v) {
+  switch (v) {
+    case FrictionOrdering::Height:
+      return "height";
+    case FrictionOrdering::Index:
+      return "index";
+  }
+  return "?";
+}
+
 const char* to_string(PairLoad v) {
   switch (v) {
     case PairLoad::Average:

@@ -71,6 +71,9 @@ enum class FrictionStage { Predicted, PredictedWithoutGravity, PredictedWithPres
 // Normal load of a pair from the overburden: the paper's average of the two particles' p_h
 // (eq. 8), or the load the pair's upper particle carries (its p_h plus its own weight).
 enum class PairLoad { Average, Upper, Isotropic, Pressure };
+// Order of the Gauss-Seidel friction sweeps: pairs by height, alternately up and down; or as
+// the neighbour list gives them (particle index order), always forward.
+enum class FrictionOrdering { Height, Index };
 
 struct Friction {
   Strip strip = Strip::Hat;
@@ -80,6 +83,8 @@ struct Friction {
   int iterations = 20;                             // projected Gauss-Seidel sweeps per step
   PairLoad pair_load = PairLoad::Isotropic;
   double contact_distance = 1.5;  // -, times l0: pairs closer than this carry weight (contacts)
+  FrictionOrdering ordering = FrictionOrdering::Height;  // sweep order of the pairs
+  bool warm_start = true;  // start each step's sweeps from the last step's pair forces
   bool operator==(const Friction&) const = default;
 };
 
@@ -163,6 +168,7 @@ const char* to_string(Preconditioner v);
 const char* to_string(Strip v);
 const char* to_string(FrictionStage v);
 const char* to_string(PairLoad v);
+const char* to_string(FrictionOrdering v);
 const char* to_string(OnTrouble v);
 
 int material_index(const Case& c, const std::string& name);  // -1 when absent

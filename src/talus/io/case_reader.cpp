@@ -86,6 +86,12 @@ struct Words<config::PairLoad> {
                                      config::PairLoad::Isotropic, config::PairLoad::Pressure};
 };
 
+template <>
+struct Words<config::FrictionOrdering> {
+  static constexpr std::array values{config::FrictionOrdering::Height,
+                                     config::FrictionOrdering::Index};
+};
+
 template <class E>
 std::vector<std::string> words_of() {
   std::vector<std::string> w;
@@ -823,6 +829,8 @@ Case read_document(Context& cx, const YAML::Node& root, const std::string& text,
     f.optional("iterations", fr.iterations);
     f.optional("pair_load", fr.pair_load);
     f.optional("contact_distance", fr.contact_distance);
+    f.optional("ordering", fr.ordering);
+    f.optional("warm_start", fr.warm_start);
   }
   {
     // Present = enabled, also when left empty (`settle:` with nothing: the defaults).
@@ -1156,6 +1164,8 @@ std::string resolved_yaml(const config::Case& c) {
   line(4, "iterations", text(fr.iterations));
   line(4, "pair_load", text(fr.pair_load));
   line(4, "contact_distance", text(fr.contact_distance));
+  line(4, "ordering", text(fr.ordering));
+  line(4, "warm_start", text(fr.warm_start));
   if (c.settle.enabled) {
     line(0, "settle", "");
     line(2, "max_speed", text(c.settle.max_speed));

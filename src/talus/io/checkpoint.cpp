@@ -100,6 +100,8 @@ std::string encode_checkpoint(const SimState<D>& s) {
   w.vec(s.accel_prev);
   w.vec(s.pressure_acc);
   w.vec(s.driver);
+  w.vec(s.friction_keys);
+  w.vec(s.friction_forces);
   std::string out(kMagic, 8);
   Writer h;
   h.pod<std::uint32_t>(kCheckpointVersion);
@@ -149,6 +151,10 @@ SimState<D> decode_checkpoint(const std::string& b, const std::string& what) {
   s.accel_prev = p.vec<Vec<D>>();
   s.pressure_acc = p.vec<Vec<D>>();
   s.driver = p.vec<double>();
+  s.friction_keys = p.vec<std::uint64_t>();
+  s.friction_forces = p.vec<Vec<D>>();
+  if (s.friction_keys.size() != s.friction_forces.size())
+    p.fail("friction warm-start keys and forces of different lengths");
   const size_t n = ps.x.size();
   if (ps.u.size() != n || ps.p.size() != n || ps.n.size() != n || ps.kind.size() != n ||
       ps.material.size() != n || ps.surface.size() != n || ps.id.size() != n)

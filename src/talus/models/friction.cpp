@@ -118,7 +118,8 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
                                   const std::vector<Real>& p_h, const std::vector<Vec<D>>* acc,
                                   const std::vector<Vec<D>>* pressure_acc, const Vec<D>& gravity,
                                   const FrictionParams& par, Real dt, std::vector<Vec<D>>& x,
-                                  std::vector<Vec<D>>& u, const std::vector<Real>* pressure) {
+                                  std::vector<Vec<D>>& u, const std::vector<Real>* pressure,
+                                  const std::vector<std::int64_t>* ids) {
   FrictionReport rep;
   const Index n = static_cast<Index>(x.size());
   const Real g = gravity.norm();
@@ -227,7 +228,17 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
     }
   }
   rep.pairs = static_cast<Index>(pairs_.size());
-  if (pairs_.empty()) return rep;
+  const bool warm = par.options.warm_start && ids && ids->size() == x.size();
+  auto pair_key = [&](const Pair& p, bool& flip) {
+    const auto a = static_cast<std::uint64_t>((*ids)[p.i]);
+    const auto b = static_cast<std::uint64_t>((*ids)[p.j]);
+    flip = a > b;
+    return flip ? (b << 32) | (a & 0xffffffffULL) : (a << 32) | (b & 0xffffffffULL);
+  };
+  if (pairs_.empty()) {
+    memory_ = {};
+    return rep;
+  }
 
   // Velocities the friction acts on: u* (optionally less this step's gravity increment).
   const bool no_g = par.options.stage == config::FrictionStage::PredictedWithoutGravity;
@@ -241,9 +252,47 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
       if (kind[i] == Kind::Solid) v[i] += dt * (*pressure_acc)[i];
   const std::vector<Vec<D>> v0 = v;
 
+  // Warm start: each pair begins from last step's force (times this dt), its normal part taken
+  // out and capped, so a pile at rest needs only the change of its friction, not all of it.
+  if (warm && !memory_.key.empty()) {
+    for (auto& p : pairs_) {
+      bool flip = false;
+      const std::uint64_t k = pair_key(p, flip);
+      const auto it = std::lower_bound(memory_.key.begin(), memory_.key.end(), k);
+      if (it == memory_.key.end() || *it != k) continue;
+      Vec<D> J = memory_.force[static_cast<size_t>(it - memory_.key.begin())] * dt;
+      if (flip) J = -J;
+      J -= J.dot(p.n) * p.n;
+      const Real len = J.norm();
+      if (len > p.jmax) J *= p.jmax / len;
+      p.J = J;
+      v[p.i] += p.inv_mi * J;
+      v[p.j] -= p.inv_mj * J;
+    }
+  }
+
+  // Pairs in order of height (the lower particle's, along gravity), swept alternately upwards
+  // and downwards (symmetric Gauss-Seidel): what the floor holds reaches the top of a pile within
+  // one sweep, and what the top carries reaches the floor within the next, whatever the depth.
+  if (par.options.ordering == config::FrictionOrdering::Height) {
+    std::vector<Real> key(pairs_.size());
+    for (size_t k = 0; k < pairs_.size(); ++k)
+      key[k] = std::min(x[pairs_[k].i].dot(up), x[pairs_[k].j].dot(up));
+    std::vector<size_t> order(pairs_.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
+    std::vector<Pair> sorted(pairs_.size());
+    for (size_t k = 0; k < order.size(); ++k) sorted[k] = pairs_[order[k]];
+    pairs_.swap(sorted);
+  }
+  const bool symmetric = par.options.ordering == config::FrictionOrdering::Height;
   for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
     Real change = 0.0;  // largest velocity change of this sweep, m/s
-    for (auto& p : pairs_) {
+    ++rep.sweeps;
+    const bool down = symmetric && sweep % 2 == 1;
+    for (size_t q = 0; q < pairs_.size(); ++q) {
+      auto& p = pairs_[down ? pairs_.size() - 1 - q : q];
       const Vec<D> rel = v[p.j] - v[p.i];
       const Vec<D> vt = rel - rel.dot(p.n) * p.n;  // relative tangential velocity of j wrt i
       const Real m = p.inv_mi + p.inv_mj;
@@ -261,6 +310,24 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   }
   for (const auto& p : pairs_)
     if (p.J.norm() >= p.jmax * (1 - 1e-9)) ++rep.limited;
+  if (warm) {
+    std::vector<std::pair<std::uint64_t, Vec<D>>> m;
+    m.reserve(pairs_.size());
+    for (const auto& p : pairs_) {
+      bool flip = false;
+      const std::uint64_t k = pair_key(p, flip);
+      m.emplace_back(k, (flip ? -p.J : p.J) / dt);
+    }
+    std::sort(m.begin(), m.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    memory_.key.resize(m.size());
+    memory_.force.resize(m.size());
+    for (size_t k = 0; k < m.size(); ++k) {
+      memory_.key[k] = m[k].first;
+      memory_.force[k] = m[k].second;
+    }
+  } else {
+    memory_ = {};
+  }
   for (Index i = 0; i < n; ++i) {
     if (kind[i] != Kind::Solid) continue;
     const Vec<D> du = v[i] - v0[i];

@@ -24,6 +24,7 @@
 // adds the impulse that stops the pair's relative tangential sliding, and the accumulated
 // impulse is clamped once to |J_ij| <= mu_ij N_ij dt, so friction may stop sliding but never
 // reverses it.
+#include <cstdint>
 #include <vector>
 
 #include "talus/config/case.hpp"
@@ -40,6 +41,7 @@ struct FrictionParams {
 struct FrictionReport {
   Index pairs = 0;    // pairs with a normal load
   Index limited = 0;  // pairs at the Coulomb limit (sliding)
+  int sweeps = 0;     // Gauss-Seidel sweeps made
 };
 
 template <int D>
@@ -63,7 +65,18 @@ class Friction {
                        const std::vector<Real>& p_h, const std::vector<Vec<D>>* acc,
                        const std::vector<Vec<D>>* pressure_acc, const Vec<D>& gravity,
                        const FrictionParams& par, Real dt, std::vector<Vec<D>>& x,
-                       std::vector<Vec<D>>& u, const std::vector<Real>* pressure = nullptr);
+                       std::vector<Vec<D>>& u, const std::vector<Real>* pressure = nullptr,
+                       const std::vector<std::int64_t>* ids = nullptr);
+
+  // Warm start (numerics.friction.warm_start): the pair forces J/dt of the last step, keyed by
+  // the two particle ids (lower id first, force on the lower-id particle), sorted by key. Part
+  // of the run's state: checkpoints save and restore it.
+  struct Memory {
+    std::vector<std::uint64_t> key;
+    std::vector<Vec<D>> force;  // N/m^3
+  };
+  const Memory& memory() const { return memory_; }
+  void set_memory(Memory m) { memory_ = std::move(m); }
 
  private:
   struct Pair {
@@ -76,6 +89,7 @@ class Friction {
   std::vector<Pair> pairs_;
   std::vector<Real> support_;  // S_i
   std::vector<Real> stress_;   // isotropic contact load of each particle, N/m^3
+  Memory memory_;
 };
 
 // sin(theta_ij): |r_ij . up| / |r_ij|, the angle of the line i-j from the horizontal.

@@ -1,6 +1,7 @@
 #pragma once
 // Everything a run needs to continue bit for bit: the particles, the clock, the solver's
 // history and the driver's counters. Written to and read from checkpoints by io/checkpoint.
+#include <cstdint>
 #include <vector>
 
 #include "talus/particles/particle_set.hpp"
@@ -16,6 +17,9 @@ struct SimState {
   long lost = 0;                                         // particles removed so far
   std::vector<Vec<D>> u_prev, accel_prev, pressure_acc;  // solver history (may be empty)
   std::vector<double> driver;  // the run driver's own counters (frames written, ...)
+  // Friction warm start: last step's pair forces (N/m^3), keyed by the two particle ids.
+  std::vector<std::uint64_t> friction_keys;
+  std::vector<Vec<D>> friction_forces;
 };
 
 }  // namespace talus

@@ -167,7 +167,7 @@ void Simulation<D>::apply_friction(StepReport& rep, Real dt) {
   const auto t1 = Clock::now();
   const auto fr =
       friction_.apply(nl_, ps_.kind, rho_, mu_, p_h_, accel_prev_.empty() ? nullptr : &accel_prev_,
-                      &pressure_acc_, gravity_, fp, dt, ps_.x, ps_.u, &ps_.p);
+                      &pressure_acc_, gravity_, fp, dt, ps_.x, ps_.u, &ps_.p, &ps_.id);
   rep.friction_pairs = fr.pairs;
   rep.friction_sliding = fr.limited;
   times_.friction += since(t1);
@@ -407,6 +407,8 @@ SimState<D> Simulation<D>::state() const {
   s.u_prev = u_prev_;
   s.accel_prev = accel_prev_;
   s.pressure_acc = pressure_acc_;
+  s.friction_keys = friction_.memory().key;
+  s.friction_forces = friction_.memory().force;
   return s;
 }
 
@@ -423,6 +425,9 @@ void Simulation<D>::restore(const SimState<D>& s) {
   u_prev_ = s.u_prev;
   accel_prev_ = s.accel_prev;
   pressure_acc_ = s.pressure_acc;
+  if (s.friction_keys.size() != s.friction_forces.size())
+    throw std::invalid_argument("restore: friction keys and forces of different lengths");
+  friction_.set_memory({s.friction_keys, s.friction_forces});
   refresh_material_arrays();
 }
 
