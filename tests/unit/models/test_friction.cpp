@@ -133,3 +133,52 @@ TEST(Friction, ZeroNormalLoadGivesNoFriction) {
   EXPECT_EQ(rep.pairs, 0);
   EXPECT_DOUBLE_EQ(u[0][0], 0.5);
 }
+
+// Warm start: a step remembers each pair's force by the two particle ids (the same key and the
+// same force whatever the particles' index order), and starting the next step from it changes
+// nothing that the sweeps have converged: slow sliding is still stopped, not reversed, although
+// the remembered force (at the Coulomb limit, against fast sliding) is larger than what the
+// slow sliding needs.
+TEST(Friction, WarmStartKeysPairsByIdAndKeepsTheStaticLimit) {
+  const Vec<2> g(0.0, -9.81);
+  const double dt = 1e-3;
+  auto par = params(config::Strip::Hat);
+  par.options.warm_start = true;
+  const double cap_force = 0.5 * (5 + 1) * 1000 * 9.81;  // mu N, N/m^3
+  Pair2 p;
+  models::Friction<2> f;
+  std::vector<Real> ph{5 * 1000 * 9.81, 6 * 1000 * 9.81};
+  const std::vector<std::int64_t> ids{7, 3};
+  std::vector<Vec<2>> x = p.x, u{Vec<2>(1.0, 0.0), Vec<2>::Zero()};
+  f.apply(p.nl, p.kind, p.rho, p.mu, ph, nullptr, nullptr, g, par, dt, x, u, nullptr, &ids);
+  ASSERT_EQ(f.memory().key.size(), 1u);
+  EXPECT_EQ(f.memory().key[0], (std::uint64_t{3} << 32) | 7u);
+  // The force on the lower id (3, the wall): along +x, dragged by the solid sliding along +x.
+  const Vec<2> remembered = f.memory().force[0];
+  EXPECT_NEAR(remembered[0], cap_force, 1e-9 * cap_force);
+  EXPECT_NEAR(remembered[1], 0.0, 1e-9 * cap_force);
+
+  // The same pair with the particles in the other index order: the same key and force.
+  {
+    Pair2 q;
+    std::swap(q.x[0], q.x[1]);
+    std::swap(q.kind[0], q.kind[1]);
+    NeighborSearch<2> s;
+    s.build(q.x, 0.021, q.nl);
+    models::Friction<2> f2;
+    std::vector<Real> ph2{ph[1], ph[0]};
+    const std::vector<std::int64_t> ids2{3, 7};
+    std::vector<Vec<2>> x2 = q.x, u2{Vec<2>::Zero(), Vec<2>(1.0, 0.0)};
+    f2.apply(q.nl, q.kind, q.rho, q.mu, ph2, nullptr, nullptr, g, par, dt, x2, u2, nullptr, &ids2);
+    ASSERT_EQ(f2.memory().key.size(), 1u);
+    EXPECT_EQ(f2.memory().key[0], f.memory().key[0]);
+    EXPECT_NEAR((f2.memory().force[0] - remembered).norm(), 0.0, 1e-9 * cap_force);
+  }
+
+  // Next step, slow sliding the other way: stopped exactly, from the remembered start.
+  x = p.x;
+  u = {Vec<2>(-1e-4, 0.0), Vec<2>::Zero()};
+  f.apply(p.nl, p.kind, p.rho, p.mu, ph, nullptr, nullptr, g, par, dt, x, u, nullptr, &ids);
+  EXPECT_NEAR(u[0][0], 0.0, 1e-12);
+  EXPECT_NEAR(u[0][1], 0.0, 1e-12);
+}
