@@ -405,6 +405,11 @@ void check_geometry(const Case& c, bool dim_ok, bool domain_ok, Checks& ck) {
     const std::string p = "geometry.blocks." + std::to_string(i);
     // A block with a motion is a gate of wall particles; any other block is fluid or solid.
     check_material_ref(c, p + ".material", b.material, b.motion.enabled, ck);
+    ck.need(b.jitter >= 0.0 && b.jitter <= 0.25, p + ".jitter", b.jitter,
+            "a number in [0, 0.25] (l0)");
+    ck.need(!b.motion.enabled || b.jitter == 0.0, p + ".jitter", b.jitter,
+            "0 on a block with a motion (a gate is a rigid lattice of wall particles)",
+            {p + ".motion"});
     if (b.motion.enabled) {
       const std::string q = p + ".motion";
       ck.need(b.motion.start >= 0.0, q + ".start", b.motion.start, "a number >= 0 (s)");

@@ -40,6 +40,7 @@ struct Block {
   std::array<double, 3> min{};  // m (z ignored in 2D)
   std::array<double, 3> max{};  // m
   Motion motion;                // wall blocks only
+  double jitter = 0.0;          // l0: random offset of each particle, fluid/solid blocks only
 
   bool operator==(const Block&) const = default;
 };

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <random>
 
 #include "talus/core/error.hpp"
 
@@ -92,8 +93,13 @@ ParticleSet<D> build_particles(const config::Case& c) {
           ps.add(x, depth < t.wall_layers ? Kind::Wall : Kind::Dummy, mat, next_id++);
         }
   }
-  for (const auto& b : c.blocks) {
+  for (size_t bi = 0; bi < c.blocks.size(); ++bi) {
+    const auto& b = c.blocks[bi];
     const int mat = config::material_index(c, b.material);
+    // Jitter: each coordinate offset by a uniform random amount in [-jitter, jitter) l0, from a
+    // fixed seed per block (the same layout on every run and machine).
+    std::mt19937_64 rng(0x5EEDULL + bi);
+    auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-52 - 1.0; };
     const Kind kind = c.materials[static_cast<size_t>(mat)].kind;
     std::array<int, 3> m{1, 1, 1};
     for (int d = 0; d < D; ++d) m[d] = cells(b.min[d], b.max[d], l0);
@@ -103,6 +109,8 @@ ParticleSet<D> build_particles(const config::Case& c) {
           const std::array<int, 3> s{i, j, k};
           Vec<D> x;
           for (int d = 0; d < D; ++d) x[d] = b.min[d] + (s[d] + 0.5) * l0;
+          if (b.jitter > 0.0)
+            for (int d = 0; d < D; ++d) x[d] += b.jitter * l0 * uniform();
           ps.add(x, kind, mat, next_id++);
         }
   }

@@ -805,6 +805,7 @@ Case read_document(Context& cx, const YAML::Node& root, const std::string& text,
       m.required("material", b.material);
       m.required("min", b.min);
       m.required("max", b.max);
+      m.optional("jitter", b.jitter);
       b.motion.enabled = m.has("motion");
       MapReader mo(m, "motion", Need::Optional);
       if (b.motion.enabled) {
@@ -1135,6 +1136,7 @@ std::string resolved_yaml(const config::Case& c) {
     line(4, "- material", text(b.material));
     line(6, "min", text(b.min, d));
     line(6, "max", text(b.max, d));
+    if (b.jitter != 0.0) line(6, "jitter", text(b.jitter));
     if (b.motion.enabled) {
       line(6, "motion", "");
       line(8, "velocity", text(b.motion.velocity, d));

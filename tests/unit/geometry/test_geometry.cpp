@@ -25,3 +25,33 @@ TEST(Geometry, PaperTankHas3138Particles) {
     seen[static_cast<size_t>(id)] = 1;
   }
 }
+
+// A block's jitter moves each particle of it by less than jitter l0 along each axis, the same on
+// every build (a fixed seed per block), and leaves the other blocks and the walls on the lattice.
+TEST(Geometry, JitterIsBoundedDeterministicAndOnlyOnItsBlock) {
+  auto c = io::read_case(std::string(TALUS_SOURCE_DIR) + "/cases/paper/solid2.yaml");
+  const auto lattice = geometry::build_particles<2>(c);
+  c.blocks[0].jitter = 0.15;
+  const auto a = geometry::build_particles<2>(c);
+  const auto b = geometry::build_particles<2>(c);
+  ASSERT_EQ(a.size(), lattice.size());
+  double largest = 0.0, moved_walls = 0.0, mean = 0.0;
+  int solids = 0;
+  for (Index i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.x[i], b.x[i]) << "particle " << i;
+    const Vec<2> d = a.x[i] - lattice.x[i];
+    if (a.kind[i] == config::Kind::Solid) {
+      largest = std::max(largest, d.cwiseAbs().maxCoeff());
+      mean += d.norm();
+      ++solids;
+    } else {
+      moved_walls = std::max(moved_walls, d.norm());
+    }
+  }
+  mean /= solids;
+  EXPECT_LT(largest, 0.15 * c.l0);
+  EXPECT_EQ(moved_walls, 0.0);
+  // Uniform in [-a, a) per axis: the mean offset is about 0.77 a in 2D; anything far below
+  // would mean most particles did not move.
+  EXPECT_GT(mean, 0.5 * 0.15 * c.l0);
+}
