@@ -48,41 +48,85 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
   for (Index i = 0; i < n; ++i) ++cell_start_[static_cast<size_t>(cell_of_[i]) + 1];
   for (Index c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(static_cast<size_t>(n));
-  {
-    std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (Index i = 0; i < n; ++i) sorted_[static_cast<size_t>(fill[cell_of_[i]]++)] = i;
+  xs_.resize(static_cast<size_t>(n));
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (Index i = 0; i < n; ++i) {
+    const Index slot = fill_[static_cast<size_t>(cell_of_[i])]++;
+    sorted_[static_cast<size_t>(slot)] = i;
+    xs_[static_cast<size_t>(slot)] = x[static_cast<size_t>(i)];
   }
 
   const Real r2max = radius * radius;
-  // visit(i, f): call f(j, r2) for every neighbour j of i in deterministic order.
+  // visit(i, f): call f(j, r2) for every neighbour j of i in deterministic order (cell by cell,
+  // x fastest, then by index within a cell). The cells cx-1..cx+1 of one grid row are adjacent
+  // in the counting sort, so each row of the 3 x 3 (x 3) block is one contiguous run of the
+  // sorted copy of the positions. The candidates are compacted without a branch (about one in
+  // four is a neighbour, which a branch would mispredict) into scratch space of the run's
+  // length, then handed to f.
   auto visit = [&](Index i, auto&& f) {
-    const auto& p = x[static_cast<size_t>(i)];
-    std::array<Index, 3> c{0, 0, 0};
-    for (int d = 0; d < D; ++d) c[d] = cell_coord(p, d);
-    const Index z0 = (D == 3) ? std::max<Index>(0, c[2] - 1) : 0;
-    const Index z1 = (D == 3) ? std::min<Index>(dims[2] - 1, c[2] + 1) : 0;
-    for (Index cz = z0; cz <= z1; ++cz)
-      for (Index cy = std::max<Index>(0, c[1] - 1); cy <= std::min<Index>(dims[1] - 1, c[1] + 1);
-           ++cy)
-        for (Index cx = std::max<Index>(0, c[0] - 1); cx <= std::min<Index>(dims[0] - 1, c[0] + 1);
-             ++cx) {
-          const Index cell = cx + dims[0] * (cy + dims[1] * cz);
-          for (Index s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
-            const Index j = sorted_[static_cast<size_t>(s)];
-            if (j == i) continue;
-            const Real r2 = (x[static_cast<size_t>(j)] - p).squaredNorm();
-            if (r2 < r2max) f(j, r2);
+    const Vec<D> p = x[static_cast<size_t>(i)];
+    const Index c = cell_of_[static_cast<size_t>(i)];
+    const Index cx = c % dims[0];
+    const Index cy = (c / dims[0]) % dims[1];
+    const Index cz = (D == 3) ? c / (dims[0] * dims[1]) : 0;
+    const Index x0 = std::max<Index>(0, cx - 1), x1 = std::min<Index>(dims[0] - 1, cx + 1);
+    const Index y0 = std::max<Index>(0, cy - 1), y1 = std::min<Index>(dims[1] - 1, cy + 1);
+    const Index z0 = (D == 3) ? std::max<Index>(0, cz - 1) : 0;
+    const Index z1 = (D == 3) ? std::min<Index>(dims[2] - 1, cz + 1) : 0;
+    const Vec<D>* xs = xs_.data();
+    const Index* sorted = sorted_.data();
+    for (Index zz = z0; zz <= z1; ++zz)
+      for (Index yy = y0; yy <= y1; ++yy) {
+        const Index row = dims[0] * (yy + dims[1] * zz);
+        const Index s0 = cell_start_[static_cast<size_t>(row + x0)];
+        const Index s1 = cell_start_[static_cast<size_t>(row + x1) + 1];
+        f(s1 - s0, [&](Index* oj, Real* orr) {
+          Index m = 0;
+          for (Index s = s0; s < s1; ++s) {
+            const Real r2 = (xs[s] - p).squaredNorm();
+            const Index j = sorted[s];
+            oj[m] = j;
+            orr[m] = r2;
+            m += (r2 < r2max) & (j != i);
           }
-        }
+          return m;
+        });
+      }
   };
-  // One visit per particle: each thread fills its own buffers for a contiguous block of rows,
-  // and the blocks are concatenated in order (the same list for any thread count).
+  // Each thread appends the runs of a contiguous block of rows to its own scratch arrays (kept
+  // at their largest size between builds, `used` entries valid), and the blocks are
+  // concatenated in order (the same list for any thread count).
   const int nt = n >= par::kParallelMin ? par::max_threads() : 1;
   if (static_cast<int>(buf_index_.size()) < nt) {
     buf_index_.resize(static_cast<size_t>(nt));
     buf_r2_.resize(static_cast<size_t>(nt));
+    buf_used_.resize(static_cast<size_t>(nt));
   }
-#pragma omp parallel num_threads(nt) if (nt > 1)
+  auto fill_rows = [&](int t, Index b0, Index b1) {
+    auto& bi = buf_index_[static_cast<size_t>(t)];
+    auto& br = buf_r2_[static_cast<size_t>(t)];
+    size_t used = 0;
+    for (Index i = b0; i < b1; ++i) {
+      visit(i, [&](Index len, auto&& run) {
+        if (bi.size() < used + static_cast<size_t>(len)) {
+          const size_t grow = std::max<size_t>(2 * bi.size(), used + static_cast<size_t>(len));
+          bi.resize(grow);
+          br.resize(grow);
+        }
+        used += static_cast<size_t>(run(bi.data() + used, br.data() + used));
+      });
+      out.offset[static_cast<size_t>(i) + 1] = static_cast<Index>(used);
+    }
+    buf_used_[static_cast<size_t>(t)] = used;
+  };
+  if (nt == 1) {
+    fill_rows(0, 0, n);
+    const auto used = static_cast<std::ptrdiff_t>(buf_used_[0]);
+    out.index.assign(buf_index_[0].begin(), buf_index_[0].begin() + used);
+    out.r2.assign(buf_r2_[0].begin(), buf_r2_[0].begin() + used);
+    return;
+  }
+#pragma omp parallel num_threads(nt)
   {
 #ifdef _OPENMP
     const int t = omp_get_thread_num(), nth = omp_get_num_threads();
@@ -91,17 +135,7 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
 #endif
     const Index chunk = (n + nth - 1) / nth;
     const Index b0 = std::min<Index>(n, chunk * t), b1 = std::min<Index>(n, b0 + chunk);
-    auto& bi = buf_index_[static_cast<size_t>(t)];
-    auto& br = buf_r2_[static_cast<size_t>(t)];
-    bi.clear();
-    br.clear();
-    for (Index i = b0; i < b1; ++i) {
-      visit(i, [&](Index j, Real r2) {
-        bi.push_back(j);
-        br.push_back(r2);
-      });
-      out.offset[static_cast<size_t>(i) + 1] = static_cast<Index>(bi.size());
-    }
+    fill_rows(t, b0, b1);
 #pragma omp barrier
 #pragma omp single
     {
@@ -110,14 +144,17 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
       for (int q = 0; q < nth; ++q) {
         const Index q0 = std::min<Index>(n, chunk * q), q1 = std::min<Index>(n, q0 + chunk);
         for (Index i = q0; i < q1; ++i) out.offset[static_cast<size_t>(i) + 1] += base;
-        base += static_cast<Index>(buf_index_[static_cast<size_t>(q)].size());
+        base += static_cast<Index>(buf_used_[static_cast<size_t>(q)]);
       }
       out.index.resize(static_cast<size_t>(base));
       out.r2.resize(static_cast<size_t>(base));
     }
-    const Index start = out.offset[static_cast<size_t>(b0)];
-    std::copy(bi.begin(), bi.end(), out.index.begin() + start);
-    std::copy(br.begin(), br.end(), out.r2.begin() + start);
+    const auto start = static_cast<std::ptrdiff_t>(out.offset[static_cast<size_t>(b0)]);
+    const auto used = static_cast<std::ptrdiff_t>(buf_used_[static_cast<size_t>(t)]);
+    std::copy(buf_index_[static_cast<size_t>(t)].begin(),
+              buf_index_[static_cast<size_t>(t)].begin() + used, out.index.begin() + start);
+    std::copy(buf_r2_[static_cast<size_t>(t)].begin(),
+              buf_r2_[static_cast<size_t>(t)].begin() + used, out.r2.begin() + start);
   }
 }
 

@@ -2,6 +2,7 @@
 // Neighbour list in compressed rows, built from a uniform cell grid (cell size = search radius)
 // with a counting sort. Row i lists every j != i with |x_j - x_i| < radius, in a deterministic
 // order (cell by cell, then by particle index), and the squared distance of the pair.
+#include <cstddef>
 #include <vector>
 
 #include "talus/core/types.hpp"
@@ -30,8 +31,11 @@ class NeighborSearch {
   std::vector<Index> cell_of_;                 // cell of each particle
   std::vector<Index> cell_start_;              // counting-sort offsets, size cells + 1
   std::vector<Index> sorted_;                  // particle indices ordered by cell
+  std::vector<Vec<D>> xs_;                     // their positions, in the same order
+  std::vector<Index> fill_;                    // counting-sort cursors
   std::vector<std::vector<Index>> buf_index_;  // per-thread rows under construction
   std::vector<std::vector<Real>> buf_r2_;
+  std::vector<size_t> buf_used_;
 };
 
 // O(N^2) reference, for tests only.
