@@ -33,9 +33,15 @@ inline void set_threads(int n) {
 }
 
 // body(i) for i in [0, n), static schedule.
+// A short loop does not enter the OpenMP runtime at all (a parallel region with a false `if`
+// clause still costs a call into it, which shows at a few thousand particles).
 template <class F>
 void for_each(Index n, F&& body) {
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  if (n < kParallelMin) {
+    for (Index i = 0; i < n; ++i) body(i);
+    return;
+  }
+#pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) body(i);
 }
 
@@ -44,8 +50,13 @@ void for_each(Index n, F&& body) {
 template <class T, class F, class C>
 T reduce(Index n, T init, F&& value, C&& combine) {
   const int nt = n >= kParallelMin ? max_threads() : 1;
+  if (nt == 1) {  // the same arithmetic as one block below, without the runtime or the vector
+    T acc = init;
+    for (Index i = 0; i < n; ++i) acc = combine(acc, value(i));
+    return combine(init, acc);
+  }
   std::vector<T> part(static_cast<size_t>(nt), init);
-#pragma omp parallel num_threads(nt) if (nt > 1)
+#pragma omp parallel num_threads(nt)
   {
 #ifdef _OPENMP
     const int t = omp_get_thread_num();

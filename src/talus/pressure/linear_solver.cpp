@@ -24,45 +24,54 @@ Real dot(const std::vector<Real>& a, const std::vector<Real>& b) {
 }  // namespace
 
 void ConjugateGradient::factor_ic0(const CsrMatrix& a) {
-  // Lower triangle of A (including diagonal), row by row; columns sorted ascending.
+  // Lower triangle of A (without the diagonal), row by row, columns sorted ascending (rows are
+  // short: insertion sort). Storage is kept between calls.
   const Index n = a.n;
-  l_offset_.assign(static_cast<size_t>(n) + 1, 0);
-  l_col_.clear();
-  l_val_.clear();
+  l_offset_.resize(static_cast<size_t>(n) + 1);
+  l_offset_[0] = 0;
   for (Index i = 0; i < n; ++i) {
-    std::vector<std::pair<Index, Real>> row;
-    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k)
-      if (a.col[k] < i) row.emplace_back(a.col[k], a.val[k]);
-    std::sort(row.begin(), row.end());
-    for (auto& [c, v] : row) {
-      l_col_.push_back(c);
-      l_val_.push_back(v);
+    Index c = 0;
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) c += a.col[k] < i;
+    l_offset_[i + 1] = l_offset_[i] + c;
+  }
+  l_col_.resize(static_cast<size_t>(l_offset_[n]));
+  l_val_.resize(static_cast<size_t>(l_offset_[n]));
+  for (Index i = 0; i < n; ++i) {
+    const Index b = l_offset_[i];
+    Index w = b;
+    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
+      const Index c = a.col[k];
+      if (c >= i) continue;
+      const Real v = a.val[k];
+      Index q = w++;
+      for (; q > b && l_col_[q - 1] > c; --q) {
+        l_col_[q] = l_col_[q - 1];
+        l_val_[q] = l_val_[q - 1];
+      }
+      l_col_[q] = c;
+      l_val_[q] = v;
     }
-    l_offset_[i + 1] = static_cast<Index>(l_col_.size());
   }
   l_diag_.assign(static_cast<size_t>(n), 0.0);
   // IC(0): L_ij = (A_ij - sum_{k<j} L_ik L_jk) / L_jj ; L_ii = sqrt(A_ii - sum L_ik^2).
+  // The sparse dot of row i (cols < j) with row j runs over row j in ascending column order and
+  // finds row i's entry of the same column through pos_ (the position in row i, or -1).
+  pos_.assign(static_cast<size_t>(n), -1);
   for (Index i = 0; i < n; ++i) {
-    for (Index k = l_offset_[i]; k < l_offset_[i + 1]; ++k) {
+    const Index b = l_offset_[i], e = l_offset_[i + 1];
+    for (Index k = b; k < e; ++k) pos_[l_col_[k]] = k;
+    for (Index k = b; k < e; ++k) {
       const Index j = l_col_[k];
       Real s = l_val_[k];
-      // sparse dot of row i (cols < j) and row j
-      Index p = l_offset_[i], q = l_offset_[j];
-      while (p < k && q < l_offset_[j + 1]) {
-        if (l_col_[p] == l_col_[q]) {
-          s -= l_val_[p] * l_val_[q];
-          ++p;
-          ++q;
-        } else if (l_col_[p] < l_col_[q]) {
-          ++p;
-        } else {
-          ++q;
-        }
+      for (Index q = l_offset_[j]; q < l_offset_[j + 1]; ++q) {
+        const Index pk = pos_[l_col_[q]];
+        if (pk >= 0) s -= l_val_[pk] * l_val_[q];
       }
       l_val_[k] = s / l_diag_[j];
     }
+    for (Index k = b; k < e; ++k) pos_[l_col_[k]] = -1;
     Real d = a.diag[i];
-    for (Index k = l_offset_[i]; k < l_offset_[i + 1]; ++k) d -= l_val_[k] * l_val_[k];
+    for (Index k = b; k < e; ++k) d -= l_val_[k] * l_val_[k];
     l_diag_[i] = std::sqrt(std::max(d, 1e-3 * a.diag[i]));
   }
 }
@@ -144,14 +153,20 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
   p_ = z_;
   Real rz = dot(r_, z_);
   for (int it = 1; it <= opt.max_iterations; ++it) {
-    a.multiply(p_, q_);
-    const Real pq = dot(p_, q_);
+    // q = A p and p.q in one pass; then x, r and r.r in one pass (the same sums, in the same
+    // order, as separate passes).
+    const Real pq = par::sum(n, [&](Index i) {
+      Real acc = 0.0;
+      for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) acc += a.val[k] * p_[a.col[k]];
+      q_[i] = acc;
+      return p_[i] * acc;
+    });
     const Real alpha = rz / pq;
-    par::for_each(n, [&](Index i) {
+    rnorm = std::sqrt(par::sum(n, [&](Index i) {
       x[i] += alpha * p_[i];
       r_[i] -= alpha * q_[i];
-    });
-    rnorm = std::sqrt(dot(r_, r_));
+      return r_[i] * r_[i];
+    }));
     rep.iterations = it;
     if (!std::isfinite(rnorm)) break;
     if (rnorm <= opt.tolerance * bnorm) {

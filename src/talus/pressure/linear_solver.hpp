@@ -50,6 +50,7 @@ class ConjugateGradient {
   // Incomplete Cholesky IC(0): lower factor in the pattern of A's lower triangle.
   std::vector<Index> l_offset_, l_col_;
   std::vector<Real> l_val_, l_diag_;
+  std::vector<Index> pos_;  // factorisation scratch
   Amg amg_;
 };
 
