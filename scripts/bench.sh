@@ -29,6 +29,33 @@ print(f"| {label} | {threads} | {n} | {steps} | {med:.2f} ({min(wall):.2f}-{max(
       f"{100 * ppe / runs[0]['wall_time_s']:.0f} % |")
 PY
 }
+# steprow threads label case scale extra-args...: K steps, per-step cost from the phase times,
+# peak RSS from /usr/bin/time; median over $reps runs.
+steprow() {
+  local threads=$1 label=$2 case=$3; shift 4
+  local files=()
+  for r in $(seq "$reps"); do
+    local d="$out/$label-$threads-$r"
+    mkdir -p "$d"
+    OMP_NUM_THREADS=$threads /usr/bin/time -f "%M" -o "$out/$label-$threads-$r.rss" \
+      "$talus" run "$case" --out "$d" --force -q --output-interval 1e9 "$@"
+    files+=("$d/run.json")
+  done
+  $py - "$label" "$threads" "${files[@]}" <<'PY'
+import json, statistics, sys
+label, threads, files = sys.argv[1], sys.argv[2], sys.argv[3:]
+runs = [json.load(open(f)) for f in files]
+rss = [int(open(f[:-len("/run.json")] + ".rss").read().split()[-1]) for f in files]
+n = sum(runs[0]["particles"][k] for k in ("fluid", "solid", "wall", "dummy"))
+steps = runs[0]["steps"]
+ms = [1e3 * sum(r["phase_times_s"].values()) / r["steps"] for r in runs]
+med = statistics.median(ms)
+rng = f" ({min(ms):.3g}-{max(ms):.3g})" if len(ms) > 1 else ""
+mem = max(rss) * 1024
+print(f"| {label} | {threads} | {n} | {steps} | {med:.3g}{rng} | {n / (med * 1e-3):.3g} | "
+      f"{runs[0]['ppe_iterations_per_step']:.1f} | {mem / 2**20:.0f} | {mem / n:.0f} |")
+PY
+}
 {
   echo "# Performance"
   echo
@@ -80,6 +107,56 @@ print(f"| {sys.argv[1]} | {n} | {r['steps']} | {r['end_time_s']:.2f} | {r['statu
       f"{r['wall_time_s']:.1f} | {r['ms_per_step']:.2f} | {share('friction')} | {share('overburden')} | "
       f"{share('ppe_assemble_solve')} | {share('neighbors')} |")
 PY
+  done
+  # Whole-case throughput against resolution, thread scaling, peak memory, the 1e6-particle 3D
+  # dam break. A few steps from the initial state give the per-step cost at the finer
+  # resolutions (a whole run to t = 1 s at l0/8 would take hours); the cost per step is the sum
+  # of the phase times over the steps (setup and the initial output frame excluded).
+  echo
+  echo "## Whole-case throughput against resolution (1 thread)"
+  echo
+  echo "paper/fluid2 and paper/solid1 with l0 = 5 mm / s, as shipped (adaptive dt; preconditioner named in the label),"
+  echo "the first K steps from the initial state, median of $reps runs (min-max), /usr/bin/time for peak"
+  echo "memory. ms/step is the sum of the step's phase times (setup and output excluded)."
+  echo
+  echo "| case | s | particles | steps K | ms/step | particle-steps/s | PPE it/step | peak RSS MiB | bytes/particle |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  for c in fluid2 solid1; do
+    for s in 1 2 4 8; do
+      k=$((s == 1 ? 400 : s == 2 ? 200 : s == 4 ? 60 : 20))
+      steprow "1" "$c-s$s-amg" "cases/paper/$c.yaml" "$s" --max-steps "$k" \
+        --set particle_spacing="$($py -c "print(0.005 / $s)")" --set numerics.preconditioner=amg
+    done
+  done
+  echo
+  echo "## Thread scaling (paper/fluid2 at l0/4, 34 098 particles)"
+  echo
+  echo "The first 60 steps from the initial state with 1 and 2 threads, median of $reps runs; speedup ="
+  echo "1-thread ms/step / 2-thread ms/step. Another user's single-threaded job shared the machine"
+  echo "(load average at the start: $(cut -d' ' -f1 /proc/loadavg)), so two threads compete with it for the second core."
+  echo
+  echo "| case | threads | particles | steps K | ms/step | particle-steps/s | PPE it/step | peak RSS MiB | bytes/particle |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  for pc in incomplete-cholesky amg jacobi; do
+    for t in 1 2; do
+      steprow "$t" "fluid2-s4-$pc" cases/paper/fluid2.yaml 4 --max-steps 60 \
+        --set particle_spacing=0.00125 --set numerics.preconditioner=$pc
+    done
+  done
+  echo
+  echo "## Peak memory and the large cases (1 thread, a few steps, one run each)"
+  echo
+  echo "Peak resident set (/usr/bin/time) over the particle count, setup and the initial output frame"
+  echo "included: 2D, paper/fluid2 at l0/16; 3D, cases/dam-break-3d at l0 = 1.5 mm (about 1.06e6"
+  echo "particles)."
+  echo
+  echo "| case | threads | particles | steps K | ms/step | particle-steps/s | PPE it/step | peak RSS MiB | bytes/particle |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  reps=1 steprow 1 fluid2-s16-amg cases/paper/fluid2.yaml 16 --max-steps 5 --set particle_spacing=0.0003125 \
+    --set numerics.preconditioner=amg
+  for pc in amg incomplete-cholesky; do
+    reps=1 steprow 1 "dam-break-3d-1e6-$pc" cases/dam-break-3d/case.yaml 1 --max-steps 3 \
+      --set particle_spacing=0.0015 --set numerics.preconditioner=$pc
   done
   OMP_NUM_THREADS=1 "$build/bench/talus_bench" --benchmark_repetitions=3 \
     --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
