@@ -17,9 +17,11 @@ template <int D>
 void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, NeighborList& out) {
   const Index n = static_cast<Index>(x.size());
   out.offset.assign(static_cast<size_t>(n) + 1, 0);
-  out.index.clear();
-  out.r2.clear();
-  if (n == 0) return;
+  if (n == 0) {
+    out.index.clear();
+    out.r2.clear();
+    return;
+  }
 
   Vec<D> lo = Vec<D>::Constant(std::numeric_limits<Real>::max());
   Vec<D> hi = Vec<D>::Constant(std::numeric_limits<Real>::lowest());
@@ -93,18 +95,19 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
         });
       }
   };
-  // Each thread appends the runs of a contiguous block of rows to its own scratch arrays (kept
-  // at their largest size between builds, `used` entries valid), and the blocks are
-  // concatenated in order (the same list for any thread count).
+  // Each thread appends the runs of a contiguous block of rows to scratch arrays, grown when a
+  // run would not fit and trimmed to the `used` entries at the end; the blocks are concatenated
+  // in order (the same list for any thread count). On one thread the scratch is `out` itself
+  // (no second copy of the list in memory).
   const int nt = n >= par::kParallelMin ? par::max_threads() : 1;
   if (static_cast<int>(buf_index_.size()) < nt) {
     buf_index_.resize(static_cast<size_t>(nt));
     buf_r2_.resize(static_cast<size_t>(nt));
     buf_used_.resize(static_cast<size_t>(nt));
   }
-  auto fill_rows = [&](int t, Index b0, Index b1) {
-    auto& bi = buf_index_[static_cast<size_t>(t)];
-    auto& br = buf_r2_[static_cast<size_t>(t)];
+  auto fill_rows = [&](std::vector<Index>& bi, std::vector<Real>& br, Index b0, Index b1) {
+    bi.resize(bi.capacity());  // use the storage kept from the last build
+    br.resize(bi.size());
     size_t used = 0;
     for (Index i = b0; i < b1; ++i) {
       visit(i, [&](Index len, auto&& run) {
@@ -117,13 +120,12 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
       });
       out.offset[static_cast<size_t>(i) + 1] = static_cast<Index>(used);
     }
-    buf_used_[static_cast<size_t>(t)] = used;
+    bi.resize(used);
+    br.resize(used);
+    return used;
   };
   if (nt == 1) {
-    fill_rows(0, 0, n);
-    const auto used = static_cast<std::ptrdiff_t>(buf_used_[0]);
-    out.index.assign(buf_index_[0].begin(), buf_index_[0].begin() + used);
-    out.r2.assign(buf_r2_[0].begin(), buf_r2_[0].begin() + used);
+    fill_rows(out.index, out.r2, 0, n);
     return;
   }
 #pragma omp parallel num_threads(nt)
@@ -135,7 +137,8 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
 #endif
     const Index chunk = (n + nth - 1) / nth;
     const Index b0 = std::min<Index>(n, chunk * t), b1 = std::min<Index>(n, b0 + chunk);
-    fill_rows(t, b0, b1);
+    buf_used_[static_cast<size_t>(t)] =
+        fill_rows(buf_index_[static_cast<size_t>(t)], buf_r2_[static_cast<size_t>(t)], b0, b1);
 #pragma omp barrier
 #pragma omp single
     {
