@@ -112,7 +112,10 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
     for (Index i = b0; i < b1; ++i) {
       visit(i, [&](Index len, auto&& run) {
         if (bi.size() < used + static_cast<size_t>(len)) {
-          const size_t grow = std::max<size_t>(2 * bi.size(), used + static_cast<size_t>(len));
+          // Room for the rows left at the mean count so far, plus 10 %: a doubling would leave
+          // up to half the list's memory unused, and the list is the largest array of a run.
+          const auto done = static_cast<size_t>(i - b0 + 1), left = static_cast<size_t>(b1 - i);
+          const size_t grow = used + static_cast<size_t>(len) + left * (used / done + 1) * 11 / 10;
           bi.resize(grow);
           br.resize(grow);
         }
