@@ -73,6 +73,8 @@ class Appended {
     return e;
   }
   const std::string& data() const { return data_; }
+  // The blocks, handed over (for the file to be composed in their storage, without a copy).
+  std::string take() { return std::move(data_); }
   void reserve(size_t n) { data_.reserve(n); }
 
  private:
@@ -131,7 +133,13 @@ std::string vtu_bytes(const ParticleSet<D>& ps, double time, const std::vector<I
   }
 
   Appended app;
-  app.reserve(count * (8 * 3 * 2 + 8 * 3 + 8 * 2 + 4 + 8 * extra_scalars.size()) + 1024);
+  // The exact size of the blocks (each with its 8-byte length) and room for the XML around them,
+  // so that the data is never reallocated nor copied: the largest allocation of a run can be
+  // this string.
+  const size_t per_point = 8 + 1 + 2 + 24 + 8 + 8 + 1 + 24 + 8 + 8 + 1 + 8 * extra_scalars.size();
+  const size_t arrays = 12 + extra_scalars.size();
+  constexpr size_t kXmlRoom = 16384;
+  app.reserve(count * per_point + 8 * (arrays + 1) + kXmlRoom);
 
   const std::string time_array =
       app.array("TimeValue", 1, std::vector<double>{time}, " NumberOfTuples=\"1\"");
@@ -182,7 +190,6 @@ std::string vtu_bytes(const ParticleSet<D>& ps, double time, const std::vector<I
   const char* order = std::endian::native == std::endian::big ? "BigEndian" : "LittleEndian";
   const std::string n = std::to_string(count);
   std::string out;
-  out.reserve(app.data().size() + 4096);
   out += "<?xml version=\"1.0\"?>\n";
   out += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"";
   out += order;
@@ -203,9 +210,10 @@ std::string vtu_bytes(const ParticleSet<D>& ps, double time, const std::vector<I
   out += "    </Piece>\n";
   out += "  </UnstructuredGrid>\n";
   out += "  <AppendedData encoding=\"raw\">\n_";
-  out += app.data();
-  out += "\n  </AppendedData>\n</VTKFile>\n";
-  return out;
+  std::string file = app.take();
+  file.insert(0, out);  // within the reserved room: moves the data once, allocates nothing
+  file += "\n  </AppendedData>\n</VTKFile>\n";
+  return file;
 }
 
 template <int D>
