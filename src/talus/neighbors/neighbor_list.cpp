@@ -116,6 +116,8 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
           // up to half the list's memory unused, and the list is the largest array of a run.
           const auto done = static_cast<size_t>(i - b0 + 1), left = static_cast<size_t>(b1 - i);
           const size_t grow = used + static_cast<size_t>(len) + left * (used / done + 1) * 11 / 10;
+          bi.reserve(grow);  // exactly this much (a bare resize would at least double)
+          br.reserve(grow);
           bi.resize(grow);
           br.resize(grow);
         }
