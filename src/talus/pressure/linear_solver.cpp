@@ -74,8 +74,6 @@ void ConjugateGradient::factor_ic0(const CsrMatrix& a) {
     for (Index k = b; k < e; ++k) d -= l_val_[k] * l_val_[k];
     l_diag_[i] = std::sqrt(std::max(d, 1e-3 * a.diag[i]));
   }
-  l_inv_diag_.resize(static_cast<size_t>(n));
-  for (Index i = 0; i < n; ++i) l_inv_diag_[i] = 1.0 / l_diag_[i];
 }
 
 void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r,
@@ -90,15 +88,13 @@ void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vect
     return;
   }
   // Forward solve L y = r, then backward L^T z = y (serial; the factor is sequential).
-  // Multiplying by the stored inverse of the diagonal keeps a division (tens of cycles of
-  // latency on the chain from row to row) out of both sweeps.
   for (Index i = 0; i < n; ++i) {
     Real s = r[i];
     for (Index k = l_offset_[i]; k < l_offset_[i + 1]; ++k) s -= l_val_[k] * z[l_col_[k]];
-    z[i] = s * l_inv_diag_[i];
+    z[i] = s / l_diag_[i];
   }
   for (Index i = n - 1; i >= 0; --i) {
-    z[i] *= l_inv_diag_[i];
+    z[i] /= l_diag_[i];
     const Real zi = z[i];
     for (Index k = l_offset_[i]; k < l_offset_[i + 1]; ++k) z[l_col_[k]] -= l_val_[k] * zi;
   }

@@ -49,7 +49,7 @@ class ConjugateGradient {
   std::vector<Real> r_, z_, p_, q_;
   // Incomplete Cholesky IC(0): lower factor in the pattern of A's lower triangle.
   std::vector<Index> l_offset_, l_col_;
-  std::vector<Real> l_val_, l_diag_, l_inv_diag_;
+  std::vector<Real> l_val_, l_diag_;
   std::vector<Index> pos_;  // factorisation scratch
   Amg amg_;
 };
