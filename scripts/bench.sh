@@ -189,7 +189,7 @@ PY
   echo "the first K steps from the initial state, median of $reps runs (min-max), /usr/bin/time for peak"
   echo "memory. ms/step is the sum of the step's phase times (setup and output excluded)."
   echo
-  echo "| case | s | particles | steps K | ms/step | particle-steps/s | PPE it/step | peak RSS MiB | bytes/particle |"
+  echo "| case | threads | particles | steps K | ms/step | particle-steps/s | PPE it/step | peak RSS MiB | bytes/particle |"
   echo "|---|---|---|---|---|---|---|---|---|"
   for c in fluid2 solid1; do
     for s in 1 2 4 8; do
@@ -202,19 +202,26 @@ PY
   echo "## Thread scaling (paper/fluid2 at l0/4, 34 098 particles)"
   echo
   echo "The first 60 steps from the initial state with 1 and 2 threads, median of $reps runs; speedup ="
-  echo "1-thread ms/step / 2-thread ms/step. Another user's single-threaded job shared the machine"
+  echo "1-thread ms/step / 2-thread ms/step. Other users' simulations shared the machine"
   echo "(load average at the start: $(cut -d' ' -f1 /proc/loadavg)), so two threads compete with it for the second core."
+  echo "Rows marked passive ran with OMP_WAIT_POLICY=passive: with libgomp's default (spin, then"
+  echo "sleep; the row marked active, 20 steps, one run) a waiting thread spins on the core that the"
+  echo "thread doing serial work (IC(0) sweeps, AMG setup and sweeps) or the other user's job needs,"
+  echo "and 2 threads were 6-25 x slower than 1 on the loaded machine. Set OMP_WAIT_POLICY=passive"
+  echo "when the cores are shared."
   echo
   echo "| case | threads | particles | steps K | ms/step | particle-steps/s | PPE it/step | peak RSS MiB | bytes/particle |"
   echo "|---|---|---|---|---|---|---|---|---|"
-  for pc in incomplete-cholesky amg jacobi; do
+  for pc in incomplete-cholesky amg; do
     for t in 1 2; do
-      steprow "$t" "fluid2-s4-$pc" cases/paper/fluid2.yaml 4 --max-steps 60 \
-        --set particle_spacing=0.00125 --set numerics.preconditioner=$pc
+      OMP_WAIT_POLICY=passive steprow "$t" "fluid2-s4-$pc-passive" cases/paper/fluid2.yaml 4 \
+        --max-steps 60 --set particle_spacing=0.00125 --set numerics.preconditioner=$pc
     done
   done
+  reps=1 steprow 2 fluid2-s4-amg-active cases/paper/fluid2.yaml 4 --max-steps 20 \
+    --set particle_spacing=0.00125 --set numerics.preconditioner=amg
   echo
-  echo "## Peak memory and the large cases (1 thread, a few steps, one run each)"
+  echo "## Peak memory and the large cases (a few steps, one run each)"
   echo
   echo "Peak resident set (/usr/bin/time) over the particle count, setup and the initial output frame"
   echo "included: 2D, paper/fluid2 at l0/16; 3D, cases/dam-break-3d at l0 = 1.5 mm (about 1.06e6"
@@ -227,8 +234,8 @@ PY
     --set numerics.preconditioner=amg
   reps=1 steprow 1 dam-break-3d-1e6-amg cases/dam-break-3d/case.yaml 1 --max-steps 4 \
     --set particle_spacing=0.0015 --set numerics.preconditioner=amg
-  reps=1 steprow 2 dam-break-3d-1e6-amg cases/dam-break-3d/case.yaml 1 --max-steps 4 \
-    --set particle_spacing=0.0015 --set numerics.preconditioner=amg
+  OMP_WAIT_POLICY=passive reps=1 steprow 2 dam-break-3d-1e6-amg-passive cases/dam-break-3d/case.yaml 1 \
+    --max-steps 4 --set particle_spacing=0.0015 --set numerics.preconditioner=amg
   OMP_NUM_THREADS=1 "$build/bench/talus_bench" --benchmark_repetitions=3 \
     --benchmark_report_aggregates_only=true --benchmark_min_time=0.2 \
     --benchmark_out="$out/bench.json" --benchmark_out_format=json > "$out/bench.txt" 2>&1
