@@ -118,7 +118,7 @@ predictor 3 %, number density and free surface 2 %, collisions 1 %.
 | ... and candidates compacted without a branch, scratch kept between builds (c457e3a) | neighbours 0.91 -> 0.65 ms/step; step 3.58 -> 3.40 (3.32-3.89) ms | same |
 | IC(0) factor without per-row allocations; CG fuses A p with p.q and the x, r update with r.r; loops below the threshold skip the OpenMP runtime (1c38024) | `ppe_setup/1/1` (IC(0) factor) 0.308 -> 0.137 ms; `ppe_setup_solve/1/1` 2.59 -> 1.99 ms (an earlier interleaved pair under a changing load: 2.35 -> 2.51, inconclusive for the fusion alone) | micro benchmarks, 5 repetitions, medians |
 | one-thread neighbour search fills the list in place; list grows by an estimate, not by doubling; VTU file composed in one exactly sized buffer (f0ec16b, e2d13d4, c9a6e48, a166dad) | peak memory 2D (fluid2 at l0/16, 481 938 particles) 1370 -> 1214 bytes/particle; 3D (dam-break-3d, l0 = 2.5 mm, 299 228 particles) 2073 -> 1420 bytes/particle | `/usr/bin/time -f %M`, 2 steps, AMG |
-| IC(0) sweeps multiplying by a stored inverse diagonal (1fe999a, **reverted** in db7b84f) | solve 1.6 -> 1.22 ms at 3k particles, but round-off changed the solid2 collapse enough to fail a verification test (docs/method-choices.md) | - |
+| IC(0) sweeps multiplying by a stored inverse diagonal (1fe999a, **reverted** in 0b53eec) | solve 1.6 -> 1.22 ms at 3k particles, but round-off changed the solid2 collapse enough to fail a verification test (docs/method-choices.md) | - |
 
 All kept changes leave the IC(0) path bit for bit unchanged at a given thread count (VTU frames
 of fluid2 after 500 steps compared with `cmp`; AMG at 2 threads likewise).
