@@ -254,6 +254,7 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
 
   // Warm start: each pair begins from last step's force (times this dt), its normal part taken
   // out and capped, so a pile at rest needs only the change of its friction, not all of it.
+  bool warm_used = false;
   if (warm && !memory_.key.empty()) {
     for (auto& p : pairs_) {
       bool flip = false;
@@ -268,6 +269,7 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
       p.J = J;
       v[p.i] += p.inv_mi * J;
       v[p.j] -= p.inv_mj * J;
+      warm_used = true;
     }
   }
 
@@ -287,26 +289,44 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
     pairs_.swap(sorted);
   }
   const bool symmetric = par.options.ordering == config::FrictionOrdering::Height;
-  for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
-    Real change = 0.0;  // largest velocity change of this sweep, m/s
-    ++rep.sweeps;
-    const bool down = symmetric && sweep % 2 == 1;
-    for (size_t q = 0; q < pairs_.size(); ++q) {
-      auto& p = pairs_[down ? pairs_.size() - 1 - q : q];
-      const Vec<D> rel = v[p.j] - v[p.i];
-      const Vec<D> vt = rel - rel.dot(p.n) * p.n;  // relative tangential velocity of j wrt i
-      const Real m = p.inv_mi + p.inv_mj;
-      // Impulse on i that would stop the sliding: i speeds up along vt, j slows down.
-      Vec<D> jn = p.J + vt / m;
-      const Real len = jn.norm();
-      if (len > p.jmax) jn *= p.jmax / len;
-      const Vec<D> dj = jn - p.J;
-      p.J = jn;
-      v[p.i] += p.inv_mi * dj;
-      v[p.j] -= p.inv_mj * dj;
-      change = std::max(change, dj.norm() * m);
+  auto sweeps = [&] {
+    for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
+      Real change = 0.0;  // largest velocity change of this sweep, m/s
+      ++rep.sweeps;
+      const bool down = symmetric && sweep % 2 == 1;
+      for (size_t q = 0; q < pairs_.size(); ++q) {
+        auto& p = pairs_[down ? pairs_.size() - 1 - q : q];
+        const Vec<D> rel = v[p.j] - v[p.i];
+        const Vec<D> vt = rel - rel.dot(p.n) * p.n;  // relative tangential velocity of j wrt i
+        const Real m = p.inv_mi + p.inv_mj;
+        // Impulse on i that would stop the sliding: i speeds up along vt, j slows down.
+        Vec<D> jn = p.J + vt / m;
+        const Real len = jn.norm();
+        if (len > p.jmax) jn *= p.jmax / len;
+        const Vec<D> dj = jn - p.J;
+        p.J = jn;
+        v[p.i] += p.inv_mi * dj;
+        v[p.j] -= p.inv_mj * dj;
+        change = std::max(change, dj.norm() * m);
+      }
+      if (change < 1e-9) break;  // converged: below 1 nm/s
     }
-    if (change < 1e-9) break;  // converged: below 1 nm/s
+  };
+  // Kinetic energy (per unit volume, times 2) of the solids: friction must not raise it.
+  auto energy = [&](const std::vector<Vec<D>>& w) {
+    Real e = 0.0;
+    for (Index i = 0; i < n; ++i)
+      if (kind[i] == Kind::Solid) e += rho[i] * w[i].squaredNorm();
+    return e;
+  };
+  sweeps();
+  // A warm start from forces that no longer fit the motion (a splash, a particle thrown off)
+  // can leave the pairs with more kinetic energy than they had: then this step starts cold.
+  if (warm_used && energy(v) > energy(v0) * (1 + 1e-12)) {
+    ++rep.cold_restarts;
+    v = v0;
+    for (auto& p : pairs_) p.J = Vec<D>::Zero();
+    sweeps();
   }
   for (const auto& p : pairs_)
     if (p.J.norm() >= p.jmax * (1 - 1e-9)) ++rep.limited;

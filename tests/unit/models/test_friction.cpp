@@ -182,3 +182,47 @@ TEST(Friction, WarmStartKeysPairsByIdAndKeepsTheStaticLimit) {
   EXPECT_NEAR(u[0][0], 0.0, 1e-12);
   EXPECT_NEAR(u[0][1], 0.0, 1e-12);
 }
+
+// Friction only removes kinetic energy: on a jittered block of solids on a floor, with random
+// velocities and the warm start carrying the forces of an earlier, unrelated motion (fast and
+// slow steps alternate, as when a splash lands), the solids' kinetic energy after the friction
+// pass is never above the energy before it. (Where the remembered forces would add energy the
+// pass restarts cold; on a block this small the sweeps converge and the count printed is 0, so
+// this checks the sweeps themselves, warm-started, rather than that fallback.)
+TEST(Friction, NeverRaisesTheKineticEnergyEvenWarmStarted) {
+  Column c(8, 6);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jit(-0.15, 0.15), vel(-0.5, 0.5);
+  for (size_t k = 0; k < c.x.size(); ++k)
+    if (c.kind[k] == Kind::Solid) c.x[k] += c.l0 * Vec<2>(jit(rng), jit(rng));
+  std::vector<std::int64_t> ids(c.x.size());
+  for (size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<std::int64_t>(k);
+  std::vector<Real> mu(c.x.size(), 0.6);
+  NeighborList nl;
+  NeighborSearch<2> s;
+  s.build(c.x, 0.021, nl);
+  auto par = params(config::Strip::Hat);
+  par.options.warm_start = true;
+  const Vec<2> g(0.0, -9.81);
+  std::vector<Real> ph;
+  models::Friction<2>::overburden(c.x, c.kind, c.rho, g, par, ph);
+  models::Friction<2> f;
+  auto energy = [&](const std::vector<Vec<2>>& u) {
+    double e = 0.0;
+    for (size_t k = 0; k < u.size(); ++k)
+      if (c.kind[k] == Kind::Solid) e += c.rho[k] * u[k].squaredNorm();
+    return e;
+  };
+  int restarts = 0;
+  for (int step = 0; step < 20; ++step) {
+    std::vector<Vec<2>> x = c.x, u(c.x.size(), Vec<2>::Zero());
+    for (size_t k = 0; k < u.size(); ++k)
+      if (c.kind[k] == Kind::Solid) u[k] = (step % 2 ? 0.01 : 1.0) * Vec<2>(vel(rng), vel(rng));
+    const double before = energy(u);
+    const auto rep =
+        f.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, par, 1e-3, x, u, nullptr, &ids);
+    restarts += rep.cold_restarts;
+    EXPECT_LE(energy(u), before * (1 + 1e-12)) << "step " << step;
+  }
+  std::cout << "cold restarts: " << restarts << " of 19 warm-started passes\n";
+}
