@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "talus/analysis/repose.hpp"
 #include "talus/io/case_reader.hpp"
 #include "talus/solver/simulation.hpp"
 
@@ -45,6 +46,20 @@ inline double interp(const std::vector<double>& t, const std::vector<double>& y,
   for (size_t i = 1; i < t.size(); ++i)
     if (at <= t[i]) return y[i - 1] + (y[i] - y[i - 1]) * (at - t[i - 1]) / (t[i] - t[i - 1]);
   return y.back();
+}
+
+// The repose analysis of the solid particles of a 2D run (bins of width l0).
+inline analysis::ReposeResult solid_slope(const Simulation<2>& sim, double l0) {
+  const auto& ps = sim.particles();
+  std::vector<double> xs, ys;
+  for (Index i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == config::Kind::Solid) {
+      xs.push_back(ps.x[i][0]);
+      ys.push_back(ps.x[i][1]);
+    }
+  analysis::ReposeOptions opt;
+  opt.l0 = l0;
+  return analysis::repose_angle(xs, ys, opt);
 }
 
 // Advances sim step by step until its time reaches `end` (advance() does not step past it

@@ -47,15 +47,7 @@ Collapse run_collapse(const std::string& file, double end) {
       out.free_quarter = rq / nrq;
     }
   }
-  std::vector<double> xs, ys;
-  for (Index i = 0; i < ps.size(); ++i)
-    if (ps.kind[i] == config::Kind::Solid) {
-      xs.push_back(ps.x[i][0]);
-      ys.push_back(ps.x[i][1]);
-    }
-  analysis::ReposeOptions opt;
-  opt.l0 = c.l0;
-  out.repose = analysis::repose_angle(xs, ys, opt);
+  out.repose = verify::solid_slope(sim, c.l0);
   // The odd particle thrown off the floor is removed (the cases allow 10, docs/solid-model.md);
   // more than 5 of 1 800 would mean the collapse is blowing up, not shedding strays.
   std::cout << file << ": " << sim.lost_total() << " particles lost\n";

@@ -6,7 +6,6 @@
 #include <iostream>
 
 #include "support.hpp"
-#include "talus/analysis/repose.hpp"
 #include "talus/geometry/build.hpp"
 
 using namespace talus;
@@ -99,20 +98,6 @@ TEST(SolidRest, ColumnInABoxStaysAtRest) {
   EXPECT_LT(sim.last().max_solid_speed, 1e-4);
 }
 
-// The fitted slope of the solid particles of a 2D run.
-analysis::ReposeResult slope_of(const Simulation<2>& sim, double l0) {
-  const auto& ps = sim.particles();
-  std::vector<double> xs, ys;
-  for (Index i = 0; i < ps.size(); ++i)
-    if (ps.kind[i] == config::Kind::Solid) {
-      xs.push_back(ps.x[i][0]);
-      ys.push_back(ps.x[i][1]);
-    }
-  analysis::ReposeOptions opt;
-  opt.l0 = l0;
-  return analysis::repose_angle(xs, ys, opt);
-}
-
 // A wedge (staircase of lattice columns, 0.20 m high against the left wall, l0 = 10 mm, 20
 // layers) whose slope is below the friction angle, tan = 0.8 mu with mu = 0.4, stays at rest: the
 // slope changes by less than 0.5 degrees over 1 s (the settling test of method.md 8) and the
@@ -131,9 +116,9 @@ TEST(SolidRest, WedgeBelowTheFrictionAngleStaysAtRest) {
     if (h >= l0) c.blocks.push_back({"soil", {k * l0, 0.0, 0.0}, {(k + 1) * l0, h, 0.0}, {}});
   }
   Simulation<2> sim(c);
-  const auto before = slope_of(sim, l0);
+  const auto before = verify::solid_slope(sim, l0);
   verify::run_to(sim, 1.0);
-  const auto after = slope_of(sim, l0);
+  const auto after = verify::solid_slope(sim, l0);
   std::cout << "wedge at tan = 0.8 mu: " << before.angle_deg << " -> " << after.angle_deg
             << " deg, height " << before.height << " -> " << after.height << " m, max solid speed "
             << sim.last().max_solid_speed << " m/s\n";
