@@ -276,7 +276,8 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   // Pairs in order of height (the lower particle's, along gravity), swept alternately upwards
   // and downwards (symmetric Gauss-Seidel): what the floor holds reaches the top of a pile within
   // one sweep, and what the top carries reaches the floor within the next, whatever the depth.
-  if (par.options.ordering == config::FrictionOrdering::Height) {
+  const bool by_height = par.options.ordering == config::FrictionOrdering::Height;
+  if (by_height) {
     std::vector<Real> key(pairs_.size());
     for (size_t k = 0; k < pairs_.size(); ++k)
       key[k] = std::min(x[pairs_[k].i].dot(up), x[pairs_[k].j].dot(up));
@@ -288,12 +289,10 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
     for (size_t k = 0; k < order.size(); ++k) sorted[k] = pairs_[order[k]];
     pairs_.swap(sorted);
   }
-  const bool symmetric = par.options.ordering == config::FrictionOrdering::Height;
   auto sweeps = [&] {
     for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
       Real change = 0.0;  // largest velocity change of this sweep, m/s
-      ++rep.sweeps;
-      const bool down = symmetric && sweep % 2 == 1;
+      const bool down = by_height && sweep % 2 == 1;
       for (size_t q = 0; q < pairs_.size(); ++q) {
         auto& p = pairs_[down ? pairs_.size() - 1 - q : q];
         const Vec<D> rel = v[p.j] - v[p.i];

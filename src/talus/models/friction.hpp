@@ -41,7 +41,6 @@ struct FrictionParams {
 struct FrictionReport {
   Index pairs = 0;        // pairs with a normal load
   Index limited = 0;      // pairs at the Coulomb limit (sliding)
-  int sweeps = 0;         // Gauss-Seidel sweeps made
   int cold_restarts = 0;  // steps whose warm start raised the kinetic energy, redone cold
 };
 
