@@ -17,7 +17,7 @@ if(verif_srcs)
   target_compile_definitions(talus_verification_tests PRIVATE TALUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # One ctest test per suite: the tests of a suite share runs (a dam break is computed once per
   # process), so running each test in its own process would repeat them.
-  foreach(suite DamBreak Hydrostatic DamBreak3D SolidCollapse SolidRest Restart Failures)
+  foreach(suite DamBreak DamBreakRest Hydrostatic DamBreak3D SolidCollapse SolidRest Restart Failures)
     add_test(NAME verification.${suite}
              COMMAND talus_verification_tests --gtest_filter=${suite}.*)
     set_tests_properties(verification.${suite} PROPERTIES LABELS verification

@@ -178,7 +178,10 @@ StepReport Simulation<D>::advance(Real until) {
   const auto& num = case_cfg_.numerics;
   const Index n = ps_.size();
   Real dt = dt_;
-  if (!num.dt_fixed && until > time_ && time_ + dt > until) dt = until - time_;
+  // The last step ends exactly at `until`; a step that would stop short of it by less than
+  // dt_min is stretched to reach it (by less than dt_min), rather than leaving a sliver of a
+  // step that would fail the dt_min check below.
+  if (!num.dt_fixed && until > time_ && time_ + dt + num.dt_min > until) dt = until - time_;
   if (dt < num.dt_min) {
     clear_offenders();
     std::ostringstream m;
