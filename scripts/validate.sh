@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
-# make validate: the long physics runs (dam breaks to rest) and their tables -> docs/validation.md
+# make validate: the long physics runs (dam breaks to rest, solids) and their tables ->
+# docs/validation-generated.md (docs/validation.md is the curated page; it cites these runs)
 set -euo pipefail
 talus=${1:-build/talus}
 out=${2:-results/validate}
 py=/usr/bin/python3
 mkdir -p "$out"
-"$talus" run cases/paper/fluid2.yaml --out "$out/fluid2" --force --end-time 30 --output-interval 0.02
-"$talus" run cases/paper/fluid1.yaml --out "$out/fluid1" --force --end-time 15 --output-interval 0.02
+# Front and height against Martin & Moyce: the first 0.4 s, finely sampled ...
+"$talus" run cases/paper/fluid2.yaml --out "$out/fluid2" --force --end-time 0.4 --output-interval 0.005
+"$talus" run cases/paper/fluid1.yaml --out "$out/fluid1" --force --end-time 0.4 --output-interval 0.005
+# ... and the end states, a frame a second (fluid1 is at rest from about 12 s, fluid2 still
+# sloshes at 60 s: docs/validation.md).
+"$talus" run cases/paper/fluid2.yaml --out "$out/fluid2-rest" --force --end-time 60 --output-interval 1
+"$talus" run cases/paper/fluid1.yaml --out "$out/fluid1-rest" --force --end-time 40 --output-interval 1
 "$talus" run cases/hydrostatic/case.yaml --out "$out/hydrostatic" --force --end-time 3
 for c in solid1 solid2; do
   "$talus" run "cases/paper/$c.yaml" --out "$out/$c" --force --end-time 4
@@ -25,9 +31,12 @@ for c in solid1 solid2; do
 done
 /usr/bin/python3 scripts/figures.py deposits --runs "$out/solid1" "$out/solid2" --labels Solid1 Solid2 \
   --out "$out/deposits.png"
-doc=docs/validation.md
+doc=docs/validation-generated.md
 {
-  echo "# Validation"
+  echo "# Validation runs (generated)"
+  echo
+  echo "The tables of the last \`make validate\`; the curated page with the analysis is"
+  echo "[validation.md](validation.md)."
   echo
   echo "Written by \`make validate\` on $(date -u +%Y-%m-%d) ($(nproc) cores, $(uname -m))."
   echo "Method choices behind these numbers: [method-choices.md](method-choices.md)."
@@ -40,8 +49,8 @@ doc=docs/validation.md
   $py scripts/validate.py martin-moyce "$out/fluid1"
   echo "## End states (free surface parallel to the floor once at rest)"
   echo
-  $py scripts/validate.py surface "$out/fluid2"
-  $py scripts/validate.py surface "$out/fluid1"
+  $py scripts/validate.py surface "$out/fluid2-rest"
+  $py scripts/validate.py surface "$out/fluid1-rest"
   echo "## Hydrostatic tank"
   echo
   $py scripts/validate.py surface "$out/hydrostatic"
