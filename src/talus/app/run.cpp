@@ -303,6 +303,9 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   run.set("ppe_iterations_per_step",
           sim.steps() > 0 ? static_cast<double>(total_iters) / sim.steps() : 0.0);
   run.set("ms_per_step", sim.steps() > 0 ? 1e3 * wall / sim.steps() : 0.0);
+  // What numerics.preconditioner (auto by default) used in the last step.
+  run.set("preconditioner", config::to_string(sim.steps() > 0 ? sim.last().preconditioner
+                                                              : c.numerics.preconditioner));
   run["phase_times_s"]
       .set("neighbors", pt.neighbors)
       .set("explicit_forces", pt.explicit_forces)

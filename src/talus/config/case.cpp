@@ -71,6 +71,8 @@ const char* to_string(Preconditioner v) {
       return "incomplete-cholesky";
     case Preconditioner::Amg:
       return "amg";
+    case Preconditioner::Auto:
+      return "auto";
   }
   return "?";
 }

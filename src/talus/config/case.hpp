@@ -61,7 +61,15 @@ enum class SourceTerm { Mixed, Density };                  // PPE source (method
 enum class DensityAt { StepStart, Predicted };             // which n enters the mixed source
 enum class Gradient { Standard, Corrected };               // pressure gradient (method 4, 10.1)
 enum class CompressibilityRhs { None, PreviousPressure };  // alpha P^n term on the RHS
-enum class Preconditioner { Jacobi, IncompleteCholesky, Amg };
+// Auto: IncompleteCholesky below auto_amg_rows(D) pressure rows (non-dummy particles), Amg at or
+// above. Measured crossovers of the per-step PPE cost (docs/method-choices.md): about 2 700 rows
+// in 2D (paper/fluid2 at l0 = 5 / 3.5 mm), about 300 000 in 3D (cases/dam-break-3d at l0 = 3.3 /
+// 1.5 mm; IC(0) iterations grow slowly there). The 2D threshold is set higher, at 5 000, so that
+// the paper-size cases keep IC(0), 5 % faster there (AMG: 13 % faster at 4 300 rows).
+enum class Preconditioner { Jacobi, IncompleteCholesky, Amg, Auto };
+constexpr long auto_amg_rows(int dimension) {
+  return dimension == 3 ? 300000 : 5000;
+}
 enum class OnTrouble { Stop, Warn };  // what a run does when a limit is passed
 
 // Friction of solid particles (method.md 7; docs/solid-model.md has the measured effect of each).
@@ -120,8 +128,9 @@ struct Numerics {
   double dt_min = 1.0e-7;                    // s, below this the run stops
   std::optional<double> dt_fixed;            // s, fixed step (benchmarks); Courant still checked
   // IC(0): 31 it/step on fluid2 (Jacobi 118). amg needs 10, and 10-15 up to 480k particles; per
-  // step it ties with IC(0) at the paper size and wins from ~10k particles (method-choices.md).
-  Preconditioner preconditioner = Preconditioner::IncompleteCholesky;
+  // step IC(0) is 5 % faster at the paper size (2 242 rows) and amg 13 % faster at 4 328 rows,
+  // 1.55 x at 8 082, 2.5 x at 24 000 (method-choices.md): auto picks by the row count.
+  Preconditioner preconditioner = Preconditioner::Auto;
   double ppe_tolerance = 1.0e-8;  // -, relative residual |r|/|b|
   int ppe_max_iterations = 2000;
   OnTrouble on_ppe_failure = OnTrouble::Stop;        // not converged at the cap: stop or warn

@@ -66,7 +66,7 @@ template <>
 struct Words<config::Preconditioner> {
   static constexpr std::array values{config::Preconditioner::Jacobi,
                                      config::Preconditioner::IncompleteCholesky,
-                                     config::Preconditioner::Amg};
+                                     config::Preconditioner::Amg, config::Preconditioner::Auto};
 };
 
 template <>

@@ -291,7 +291,9 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   }
   auto sweeps = [&] {
     for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
-      Real change = 0.0;  // largest velocity change of this sweep, m/s
+      // Largest squared velocity change of this sweep, (m/s)^2; squared norms, so that a pair
+      // takes a square root only when its impulse is clamped.
+      Real change2 = 0.0;
       const bool down = by_height && sweep % 2 == 1;
       for (size_t q = 0; q < pairs_.size(); ++q) {
         auto& p = pairs_[down ? pairs_.size() - 1 - q : q];
@@ -300,15 +302,15 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
         const Real m = p.inv_mi + p.inv_mj;
         // Impulse on i that would stop the sliding: i speeds up along vt, j slows down.
         Vec<D> jn = p.J + vt / m;
-        const Real len = jn.norm();
-        if (len > p.jmax) jn *= p.jmax / len;
+        const Real len2 = jn.squaredNorm();
+        if (len2 > p.jmax * p.jmax) jn *= p.jmax / std::sqrt(len2);
         const Vec<D> dj = jn - p.J;
         p.J = jn;
         v[p.i] += p.inv_mi * dj;
         v[p.j] -= p.inv_mj * dj;
-        change = std::max(change, dj.norm() * m);
+        change2 = std::max(change2, dj.squaredNorm() * (m * m));
       }
-      if (change < 1e-9) break;  // converged: below 1 nm/s
+      if (change2 < 1e-18) break;  // converged: below 1 nm/s
     }
   };
   // Kinetic energy (per unit volume, times 2) of the solids: friction must not raise it.

@@ -140,7 +140,11 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
     rep.converged = true;
     return rep;
   }
-  prepare(a, opt.preconditioner);
+  // Auto without the particle kinds (a direct caller): by the matrix size, 2D threshold.
+  const auto pc = opt.preconditioner != config::Preconditioner::Auto ? opt.preconditioner
+                  : a.n >= config::auto_amg_rows(2)                  ? config::Preconditioner::Amg
+                                                    : config::Preconditioner::IncompleteCholesky;
+  prepare(a, pc);
   a.multiply(x, q_);
   par::for_each(n, [&](Index i) { r_[i] = b[i] - q_[i]; });
   Real rnorm = std::sqrt(dot(r_, r_));
@@ -149,7 +153,7 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
     rep.converged = true;
     return rep;
   }
-  apply_preconditioner(a, r_, z_, opt.preconditioner);
+  apply_preconditioner(a, r_, z_, pc);
   p_ = z_;
   Real rz = dot(r_, z_);
   for (int it = 1; it <= opt.max_iterations; ++it) {
@@ -173,7 +177,7 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
       rep.converged = true;
       break;
     }
-    apply_preconditioner(a, r_, z_, opt.preconditioner);
+    apply_preconditioner(a, r_, z_, pc);
     const Real rz_new = dot(r_, z_);
     const Real beta = rz_new / rz;
     rz = rz_new;

@@ -127,8 +127,18 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
 
   PpeReport rep;
   rep.unknowns = m;
+  rep.preconditioner = num.preconditioner;
+  if (rep.preconditioner == config::Preconditioner::Auto) {
+    // By the rows the system can have (every non-dummy particle), not by this step's unknowns,
+    // so that a run keeps one preconditioner while its free surface changes.
+    Index rows = 0;
+    for (Index i = 0; i < n; ++i) rows += in.kind[i] != Kind::Dummy;
+    rep.preconditioner = rows >= config::auto_amg_rows(D)
+                             ? config::Preconditioner::Amg
+                             : config::Preconditioner::IncompleteCholesky;
+  }
   rep.solve = cg_.solve(
-      a_, b_, xk_, SolverOptions{num.ppe_tolerance, num.ppe_max_iterations, num.preconditioner});
+      a_, b_, xk_, SolverOptions{num.ppe_tolerance, num.ppe_max_iterations, rep.preconditioner});
   std::fill(p.begin(), p.end(), 0.0);
   par::for_each(m, [&](Index r) { p[particle_of_[r]] = std::max<Real>(0.0, xk_[r]); });
   return rep;

@@ -41,6 +41,7 @@ struct PpeInput {
 
 struct PpeReport {
   Index unknowns = 0;
+  config::Preconditioner preconditioner = config::Preconditioner::Jacobi;  // the one used
   SolveReport solve;
 };
 

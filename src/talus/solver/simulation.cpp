@@ -254,6 +254,7 @@ StepReport Simulation<D>::advance(Real until) {
   rep.ppe_iterations = prep.solve.iterations;
   rep.ppe_residual = prep.solve.residual;
   rep.ppe_unknowns = prep.unknowns;
+  rep.preconditioner = prep.preconditioner;
   if (!prep.solve.converged) {
     // Name the particles whose equations are furthest from satisfied, and guess why.
     const auto worst = ppe_.largest_residuals(10);

@@ -31,7 +31,8 @@ struct StepReport {
   int ppe_iterations = 0;
   Real ppe_residual = 0.0;
   Index ppe_unknowns = 0;
-  Real max_speed = 0.0;        // m/s, moving particles
+  config::Preconditioner preconditioner = config::Preconditioner::Jacobi;  // used by the solve
+  Real max_speed = 0.0;                                                    // m/s, moving particles
   Real max_solid_speed = 0.0;  // m/s, solid particles (0 without solids)
   Index friction_pairs = 0;    // pairs carrying a normal load
   Index friction_sliding = 0;  // of those, pairs at the Coulomb limit

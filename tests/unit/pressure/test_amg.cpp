@@ -178,3 +178,46 @@ TEST(Amg, SetupOnANewMatrixForgetsTheOldOne) {
   for (size_t i = 0; i < z1.size(); ++i) ASSERT_EQ(z1[i], z2[i]) << i;
   EXPECT_EQ(reused.stats().levels, fresh.stats().levels);
 }
+
+// numerics.preconditioner: auto (the default) uses IC(0) for a 2D system below 5 000 pressure
+// rows (non-dummy particles) and AMG from there: by the particle kinds in the PPE, by the matrix
+// size in a direct solve. A wrong pick shows as another preconditioner or iteration count.
+TEST(Amg, AutoPicksIncompleteCholeskyBelowTheThresholdAndAmgAbove) {
+  EXPECT_EQ(config::auto_amg_rows(2), 5000);
+  for (int m : {40, 80}) {  // 1 600 and 6 400 particles, all fluid
+    const Real l0 = 0.01, re = 0.021;
+    const auto x = test::lattice<2>(m, l0);
+    NeighborSearch<2> search;
+    NeighborList nl;
+    search.build(x, re, nl);
+    const auto ref = kernel::lattice_reference<2>(l0, re);
+    const Index n = static_cast<Index>(x.size());
+    std::vector<config::Kind> kind(static_cast<size_t>(n), config::Kind::Fluid);
+    std::vector<Real> rho(static_cast<size_t>(n), 1000.0), nd(static_cast<size_t>(n), ref.n0);
+    std::vector<Vec<2>> u(static_cast<size_t>(n), Vec<2>::Zero());
+    std::vector<std::uint8_t> dir(static_cast<size_t>(n), 0);
+    for (Index i = 0; i < n; ++i) dir[i] = i / m == m - 1 ? 1 : 0;  // top row: free surface
+    for (Index i = 0; i < n; ++i) nd[i] = ref.n0 * (1.0 + 0.01 * std::sin(0.1 * i));  // a source
+    config::Numerics num;
+    ASSERT_EQ(num.preconditioner, Preconditioner::Auto);
+    pressure::PressureSolver<2> ppe;
+    std::vector<Real> p(static_cast<size_t>(n), 0.0);
+    const ops::Support<2> s{x, nl, re * re, ref.n0, ref.lambda};
+    const auto rep = ppe.solve({s, kind, u, rho, nd, nd, dir, num, 1e-3}, p);
+    EXPECT_TRUE(rep.solve.converged);
+    EXPECT_EQ(rep.preconditioner,
+              m == 40 ? Preconditioner::IncompleteCholesky : Preconditioner::Amg);
+  }
+  for (Index m : {40, 80}) {  // 1 600 and 6 400 unknowns
+    const auto a = poisson2d(m);
+    const auto b = random_vector(a.n, 7);
+    std::vector<Real> x;
+    const auto automatic = solve(a, b, Preconditioner::Auto, x);
+    const auto expected =
+        solve(a, b, m == 40 ? Preconditioner::IncompleteCholesky : Preconditioner::Amg, x);
+    const auto other =
+        solve(a, b, m == 40 ? Preconditioner::Amg : Preconditioner::IncompleteCholesky, x);
+    EXPECT_EQ(automatic.iterations, expected.iterations) << "m = " << m;
+    EXPECT_NE(automatic.iterations, other.iterations) << "m = " << m;
+  }
+}
