@@ -12,18 +12,29 @@ namespace {
 
 constexpr double g = 9.81, L = 0.15, H = 0.30;
 
+// Sampled quantities of a run: front, height at the left wall, largest speed of the moving
+// particles and the spread of the free surface (highest minus lowest top of the x bins of width
+// l0 across the tank floor, in l0).
 struct DamBreakSeries {
-  std::vector<double> t, front, height;
+  std::vector<double> t, front, height, vmax, spread;
 };
 
-DamBreakSeries run_dam_break(const std::string& file, double end) {
+DamBreakSeries run_dam_break(const std::string& file, double end, double every = 1e-9) {
   const auto c = io::read_case(verify::case_path(file));
   Simulation<2> sim(c);
   DamBreakSeries s;
-  verify::run_sampled<2>(sim, end, 1e-9, [&](const Simulation<2>& sm) {
+  verify::run_sampled<2>(sim, end, every, [&](const Simulation<2>& sm) {
     s.t.push_back(sm.time());
     s.front.push_back(analysis::front_x(sm.particles(), c.l0));
     s.height.push_back(analysis::height_at(sm.particles(), 0.0, c.l0));
+    s.vmax.push_back(sm.steps() > 0 ? sm.last().max_speed : 0.0);
+    double lo = 1e9, hi = -1e9;
+    for (double h : analysis::surface_profile(sm.particles(), 0.0, 1.0, c.l0)) {
+      if (std::isnan(h)) continue;
+      lo = std::min(lo, h);
+      hi = std::max(hi, h);
+    }
+    s.spread.push_back((hi - lo) / c.l0);
   });
   return s;
 }
@@ -109,42 +120,13 @@ TEST(DamBreak, Fluid1FrontBehindFluid2) {
   }
 }
 
-namespace {
-
-// Largest speed of the moving particles and the spread of the free surface (highest minus
-// lowest top of the x bins of width l0 across the tank floor), sampled once a second.
-struct EndState {
-  std::vector<double> t, vmax, spread;
-};
-
-EndState run_to_rest(const std::string& file, double end) {
-  const auto c = io::read_case(verify::case_path(file));
-  Simulation<2> sim(c);
-  EndState e;
-  verify::run_sampled<2>(sim, end, 1.0, [&](const Simulation<2>& sm) {
-    const auto prof = analysis::surface_profile(sm.particles(), 0.0, 1.0, c.l0);
-    double lo = 1e9, hi = -1e9;
-    for (double h : prof) {
-      if (std::isnan(h)) continue;
-      lo = std::min(lo, h);
-      hi = std::max(hi, h);
-    }
-    e.t.push_back(sm.time());
-    e.vmax.push_back(sm.steps() > 0 ? sm.last().max_speed : 0.0);
-    e.spread.push_back((hi - lo) / c.l0);
-  });
-  return e;
-}
-
-}  // namespace
-
 // Fluid1 (nu = 1e-2 m^2/s) ends at rest with a free surface parallel to the floor (issue 2:
 // spread below 2 l0 once at rest). "At rest": largest speed below 1e-2 m/s, the hydrostatic
 // test's bound. Measured (docs/validation.md): the film on the left wall has drained by 11 s;
 // at 13 / 14 / 15 s the largest speed is 4.2e-3 / 3.7e-3 / 2.1e-3 m/s and the spread 1.74 /
 // 1.64 / 1.23 l0. The surface must stay flat over the last three seconds, not touch 2 l0 once.
 TEST(DamBreakRest, Fluid1EndsAtRestWithAFlatSurface) {
-  const auto e = run_to_rest("paper/fluid1.yaml", 15.0);
+  const auto e = run_dam_break("paper/fluid1.yaml", 15.0, 1.0);
   int checked = 0;
   for (size_t k = 0; k < e.t.size(); ++k) {
     if (e.t[k] < 13.0 - 1e-9) continue;

@@ -57,8 +57,11 @@ pressure::SolveReport solve(const CsrMatrix& a, const std::vector<Real>& b, Prec
   return cg.solve(a, b, x, {tol, 5000, p});
 }
 
-// The PPE matrix of an m x m particle block with its outer layer Dirichlet, as in the solver.
-CsrMatrix ppe_block(int m) {
+// The PPE of an m x m particle block (fluid, l0 = 1 cm) solved by `ppe`: Dirichlet on the whole
+// outer layer or on the top row only; the number density n0 (1 + bump sin(0.1 i)) gives the
+// density source (bump = 0: none, so b = 0).
+pressure::PpeReport solve_block(pressure::PressureSolver<2>& ppe, int m,
+                                const config::Numerics& num, bool top_only, Real bump) {
   const Real l0 = 0.01, re = 0.021;
   const auto x = test::lattice<2>(m, l0);
   NeighborSearch<2> search;
@@ -67,20 +70,26 @@ CsrMatrix ppe_block(int m) {
   const auto ref = kernel::lattice_reference<2>(l0, re);
   const Index n = static_cast<Index>(x.size());
   std::vector<config::Kind> kind(static_cast<size_t>(n), config::Kind::Fluid);
-  std::vector<Real> rho(static_cast<size_t>(n), 1000.0), nd(static_cast<size_t>(n), ref.n0);
+  std::vector<Real> rho(static_cast<size_t>(n), 1000.0), nd(static_cast<size_t>(n));
   std::vector<Vec<2>> u(static_cast<size_t>(n), Vec<2>::Zero());
   std::vector<std::uint8_t> dir(static_cast<size_t>(n), 0);
   for (Index i = 0; i < n; ++i) {
     const int cx = i % m, cy = i / m;
-    dir[i] = (cx == 0 || cy == 0 || cx == m - 1 || cy == m - 1) ? 1 : 0;
+    dir[i] = top_only ? cy == m - 1 : (cx == 0 || cy == 0 || cx == m - 1 || cy == m - 1);
+    nd[i] = ref.n0 * (1.0 + bump * std::sin(0.1 * i));
   }
+  std::vector<Real> p(static_cast<size_t>(n), 0.0);
+  const ops::Support<2> s{x, nl, re * re, ref.n0, ref.lambda};
+  return ppe.solve({s, kind, u, rho, nd, nd, dir, num, 1e-3}, p);
+}
+
+// The PPE matrix of an m x m particle block with its outer layer Dirichlet, as in the solver.
+CsrMatrix ppe_block(int m) {
   config::Numerics num;
   num.preconditioner = Preconditioner::Jacobi;
   num.ppe_max_iterations = 1;  // only the assembled matrix is wanted
   pressure::PressureSolver<2> ppe;
-  std::vector<Real> p(static_cast<size_t>(n), 0.0);
-  const ops::Support<2> s{x, nl, re * re, ref.n0, ref.lambda};
-  ppe.solve({s, kind, u, rho, nd, nd, dir, num, 1e-3}, p);
+  solve_block(ppe, m, num, false, 0.0);
   return ppe.matrix();
 }
 }  // namespace
@@ -184,27 +193,13 @@ TEST(Amg, SetupOnANewMatrixForgetsTheOldOne) {
 // size in a direct solve. A wrong pick shows as another preconditioner or iteration count.
 TEST(Amg, AutoPicksIncompleteCholeskyBelowTheThresholdAndAmgAbove) {
   EXPECT_EQ(config::auto_amg_rows(2), 5000);
-  for (int m : {40, 80}) {  // 1 600 and 6 400 particles, all fluid
-    const Real l0 = 0.01, re = 0.021;
-    const auto x = test::lattice<2>(m, l0);
-    NeighborSearch<2> search;
-    NeighborList nl;
-    search.build(x, re, nl);
-    const auto ref = kernel::lattice_reference<2>(l0, re);
-    const Index n = static_cast<Index>(x.size());
-    std::vector<config::Kind> kind(static_cast<size_t>(n), config::Kind::Fluid);
-    std::vector<Real> rho(static_cast<size_t>(n), 1000.0), nd(static_cast<size_t>(n), ref.n0);
-    std::vector<Vec<2>> u(static_cast<size_t>(n), Vec<2>::Zero());
-    std::vector<std::uint8_t> dir(static_cast<size_t>(n), 0);
-    for (Index i = 0; i < n; ++i) dir[i] = i / m == m - 1 ? 1 : 0;  // top row: free surface
-    for (Index i = 0; i < n; ++i) nd[i] = ref.n0 * (1.0 + 0.01 * std::sin(0.1 * i));  // a source
+  for (int m : {40, 80}) {  // 1 600 and 6 400 particles, all fluid; the top row Dirichlet
     config::Numerics num;
     ASSERT_EQ(num.preconditioner, Preconditioner::Auto);
     pressure::PressureSolver<2> ppe;
-    std::vector<Real> p(static_cast<size_t>(n), 0.0);
-    const ops::Support<2> s{x, nl, re * re, ref.n0, ref.lambda};
-    const auto rep = ppe.solve({s, kind, u, rho, nd, nd, dir, num, 1e-3}, p);
+    const auto rep = solve_block(ppe, m, num, true, 0.01);
     EXPECT_TRUE(rep.solve.converged);
+    EXPECT_GT(rep.solve.iterations, 0);
     EXPECT_EQ(rep.preconditioner,
               m == 40 ? Preconditioner::IncompleteCholesky : Preconditioner::Amg);
   }
