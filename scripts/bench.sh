@@ -286,5 +286,8 @@ PY
   echo '```'
   grep -v '^\*\*\*WARNING' "$out/bench.txt"
   echo '```'
+  # The hand-written measurements and analysis, kept in their own file so that a rerun keeps them.
+  echo
+  sed '1s/^# Performance notes (hand-written)$/## Notes (docs\/performance-notes.md)/' docs/performance-notes.md
 } > "$doc"
 cat "$doc"
