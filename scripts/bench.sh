@@ -6,6 +6,8 @@ doc=${2:-docs/performance.md}
 talus=$build/talus
 py=/usr/bin/python3
 reps=${REPS:-3}
+notes=docs/performance-notes.md  # hand-written; appended to $doc at the end
+[ -f "$notes" ] || { echo "bench.sh: $notes is missing (run from the project folder)" >&2; exit 1; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 row() {  # threads label case extra-args...
@@ -288,6 +290,7 @@ PY
   echo '```'
   # The hand-written measurements and analysis, kept in their own file so that a rerun keeps them.
   echo
-  sed '1s/^# Performance notes (hand-written)$/## Notes (docs\/performance-notes.md)/' docs/performance-notes.md
-} > "$doc"
+  sed '1s/^# Performance notes (hand-written)$/## Notes (docs\/performance-notes.md)/' "$notes"
+} > "$out/performance.md"
+mv "$out/performance.md" "$doc"
 cat "$doc"

@@ -17,6 +17,7 @@ constexpr double g = 9.81, L = 0.15, H = 0.30;
 // l0 across the tank floor, in l0).
 struct DamBreakSeries {
   std::vector<double> t, front, height, vmax, spread;
+  std::vector<int> bins;  // x bins holding a moving particle (the spread is over these)
 };
 
 DamBreakSeries run_dam_break(const std::string& file, double end, double every = 1e-9) {
@@ -29,12 +30,15 @@ DamBreakSeries run_dam_break(const std::string& file, double end, double every =
     s.height.push_back(analysis::height_at(sm.particles(), 0.0, c.l0));
     s.vmax.push_back(sm.steps() > 0 ? sm.last().max_speed : 0.0);
     double lo = 1e9, hi = -1e9;
+    int bins = 0;
     for (double h : analysis::surface_profile(sm.particles(), 0.0, 1.0, c.l0)) {
       if (std::isnan(h)) continue;
       lo = std::min(lo, h);
       hi = std::max(hi, h);
+      ++bins;
     }
-    s.spread.push_back((hi - lo) / c.l0);
+    s.bins.push_back(bins);
+    s.spread.push_back(bins > 0 ? (hi - lo) / c.l0 : 0.0);
   });
   return s;
 }
@@ -132,6 +136,7 @@ TEST(DamBreakRest, Fluid1EndsAtRestWithAFlatSurface) {
     if (e.t[k] < 13.0 - 1e-9) continue;
     EXPECT_LT(e.vmax[k], 1e-2) << "t = " << e.t[k];
     EXPECT_LT(e.spread[k], 2.0) << "t = " << e.t[k];
+    EXPECT_GE(e.bins[k], 195) << "t = " << e.t[k];  // water over the whole 1 m floor (200 bins)
     ++checked;
   }
   EXPECT_GE(checked, 3);

@@ -164,6 +164,13 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
     for (size_t k = 0; k + 6 < restored->driver.size(); ++k)
       tally[k].count = static_cast<long>(restored->driver[6 + k]);
   }
+  // The preconditioner of the last step taken here; before any (a restart at its end), what
+  // auto stands for with the particles there are.
+  long rows = 0;
+  for (Index i = 0; i < sim.particles().size(); ++i)
+    rows += sim.particles().kind[i] != config::Kind::Dummy;
+  config::Preconditioner used_pc =
+      config::resolve_preconditioner(c.numerics.preconditioner, rows, D);
   g_stop_signal.store(0);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
@@ -176,6 +183,7 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
       // source terms scale with 1/dt^2): a frame is written at the first step past its time.
       const auto rep = sim.advance(end);
       total_iters += rep.ppe_iterations;
+      used_pc = rep.preconditioner;
       ppe_iters_since += rep.ppe_iterations;
       ++steps_since;
       if (sim.time() >= next_frame * interval - 1e-9 * interval ||
@@ -304,8 +312,7 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
           sim.steps() > 0 ? static_cast<double>(total_iters) / sim.steps() : 0.0);
   run.set("ms_per_step", sim.steps() > 0 ? 1e3 * wall / sim.steps() : 0.0);
   // What numerics.preconditioner (auto by default) used in the last step.
-  run.set("preconditioner", config::to_string(sim.steps() > 0 ? sim.last().preconditioner
-                                                              : c.numerics.preconditioner));
+  run.set("preconditioner", config::to_string(used_pc));
   run["phase_times_s"]
       .set("neighbors", pt.neighbors)
       .set("explicit_forces", pt.explicit_forces)

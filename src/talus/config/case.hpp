@@ -70,6 +70,13 @@ enum class Preconditioner { Jacobi, IncompleteCholesky, Amg, Auto };
 constexpr long auto_amg_rows(int dimension) {
   return dimension == 3 ? 300000 : 5000;
 }
+// The preconditioner p stands for with `rows` pressure rows in `dimension` D (p itself unless
+// Auto).
+constexpr Preconditioner resolve_preconditioner(Preconditioner p, long rows, int dimension) {
+  if (p != Preconditioner::Auto) return p;
+  return rows >= auto_amg_rows(dimension) ? Preconditioner::Amg
+                                          : Preconditioner::IncompleteCholesky;
+}
 enum class OnTrouble { Stop, Warn };  // what a run does when a limit is passed
 
 // Friction of solid particles (method.md 7; docs/solid-model.md has the measured effect of each).

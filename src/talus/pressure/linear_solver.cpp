@@ -79,6 +79,7 @@ void ConjugateGradient::factor_ic0(const CsrMatrix& a) {
 void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r,
                                              std::vector<Real>& z, config::Preconditioner p) {
   const Index n = a.n;
+  p = config::resolve_preconditioner(p, a.n, 2);
   if (p == config::Preconditioner::Jacobi) {
     par::for_each(n, [&](Index i) { z[i] = r[i] / a.diag[i]; });
     return;
@@ -120,6 +121,7 @@ std::vector<std::pair<Index, Real>> largest_residual_rows(const CsrMatrix& a,
 }
 
 void ConjugateGradient::prepare(const CsrMatrix& a, config::Preconditioner p) {
+  p = config::resolve_preconditioner(p, a.n, 2);  // auto: by the matrix size, as solve() does
   if (p == config::Preconditioner::IncompleteCholesky) factor_ic0(a);
   if (p == config::Preconditioner::Amg) amg_.setup(a);
 }
@@ -141,9 +143,7 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
     return rep;
   }
   // Auto without the particle kinds (a direct caller): by the matrix size, 2D threshold.
-  const auto pc = opt.preconditioner != config::Preconditioner::Auto ? opt.preconditioner
-                  : a.n >= config::auto_amg_rows(2)                  ? config::Preconditioner::Amg
-                                                    : config::Preconditioner::IncompleteCholesky;
+  const auto pc = config::resolve_preconditioner(opt.preconditioner, a.n, 2);
   prepare(a, pc);
   a.multiply(x, q_);
   par::for_each(n, [&](Index i) { r_[i] = b[i] - q_[i]; });

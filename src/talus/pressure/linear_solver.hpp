@@ -33,7 +33,8 @@ std::vector<std::pair<Index, Real>> largest_residual_rows(const CsrMatrix& a,
 // Solves A x = b starting from x (warm start). Deterministic for a given thread count.
 class ConjugateGradient {
  public:
-  // Calls prepare(a, opt.preconditioner), then iterates.
+  // Calls prepare(a, opt.preconditioner), then iterates. Auto is resolved by the matrix size with
+  // the 2D threshold here (the pressure solver resolves it by the particle kinds first).
   SolveReport solve(const CsrMatrix& a, const std::vector<Real>& b, std::vector<Real>& x,
                     const SolverOptions& opt);
   // Builds the preconditioner for a (IC(0) factor, multigrid hierarchy; nothing for Jacobi).

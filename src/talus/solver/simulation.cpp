@@ -178,10 +178,15 @@ StepReport Simulation<D>::advance(Real until) {
   const auto& num = case_cfg_.numerics;
   const Index n = ps_.size();
   Real dt = dt_;
-  // The last step ends exactly at `until`; a step that would stop short of it by less than
-  // dt_min is stretched to reach it (by less than dt_min), rather than leaving a sliver of a
-  // step that would fail the dt_min check below.
-  if (!num.dt_fixed && until > time_ && time_ + dt + num.dt_min > until) dt = until - time_;
+  // The last step ends exactly at `until`. A step that would stop short of it by less than
+  // dt_min (a sliver of a last step, below the dt_min check) is split: two halves of what is
+  // left, each no longer than dt_.
+  if (!num.dt_fixed && until > time_ && dt_ >= num.dt_min) {
+    if (time_ + dt > until)
+      dt = until - time_;
+    else if (time_ + dt < until && until - (time_ + dt) < num.dt_min)
+      dt = 0.5 * (until - time_);
+  }
   if (dt < num.dt_min) {
     clear_offenders();
     std::ostringstream m;

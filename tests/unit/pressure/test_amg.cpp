@@ -193,15 +193,21 @@ TEST(Amg, SetupOnANewMatrixForgetsTheOldOne) {
 // size in a direct solve. A wrong pick shows as another preconditioner or iteration count.
 TEST(Amg, AutoPicksIncompleteCholeskyBelowTheThresholdAndAmgAbove) {
   EXPECT_EQ(config::auto_amg_rows(2), 5000);
-  for (int m : {40, 80}) {  // 1 600 and 6 400 particles, all fluid; the top row Dirichlet
+  // 1 600 and 6 400 particles with the top row Dirichlet; and 5 184 particles with the whole
+  // outer layer Dirichlet, 4 900 unknowns: the rows count, not the unknowns, so AMG.
+  for (auto [m, top_only] : {std::pair{40, true}, std::pair{80, true}, std::pair{72, false}}) {
     config::Numerics num;
     ASSERT_EQ(num.preconditioner, Preconditioner::Auto);
     pressure::PressureSolver<2> ppe;
-    const auto rep = solve_block(ppe, m, num, true, 0.01);
+    const auto rep = solve_block(ppe, m, num, top_only, 0.01);
     EXPECT_TRUE(rep.solve.converged);
     EXPECT_GT(rep.solve.iterations, 0);
+    if (!top_only) {
+      EXPECT_LT(rep.unknowns, 5000);
+    }
     EXPECT_EQ(rep.preconditioner,
-              m == 40 ? Preconditioner::IncompleteCholesky : Preconditioner::Amg);
+              m == 40 ? Preconditioner::IncompleteCholesky : Preconditioner::Amg)
+        << "m = " << m;
   }
   for (Index m : {40, 80}) {  // 1 600 and 6 400 unknowns
     const auto a = poisson2d(m);
