@@ -41,5 +41,8 @@ geometry:
         start: 0.0                 # s
         stop: 7.0                  # s: 0.35 m of lift, clear of the 0.30 m column
 numerics:
+  # A particle thrown off the heap over the far wall must not end a 9 s run (as the paper
+  # cases allow): at most 10 of the 1 800 may leave the domain.
+  max_lost_particles: 10
   friction:
     stage: corrected
