@@ -23,12 +23,11 @@ void print_derived(const config::Case& c) {
   fmt::print("#   viscous dt limit          = {:.4e} s\n", d.dt_viscous);
   fmt::print("#   artificial sound speed    = {:.4g} m/s (1/sqrt(rho alpha))\n", d.sound_speed);
   fmt::print("#   first dt                  = {:.4e} s\n", d.first_dt);
-  const long rows = d.count_by_kind[0] + d.count_by_kind[1] + d.count_by_kind[2];
   if (c.numerics.preconditioner == config::Preconditioner::Auto)
-    fmt::print(
-        "#   preconditioner            = {} (auto: {} pressure rows, amg from {})\n",
-        config::to_string(config::resolve_preconditioner(c.numerics.preconditioner, rows, D)), rows,
-        config::auto_amg_rows(D));
+    fmt::print("#   preconditioner            = {} (auto: {} pressure rows, amg from {})\n",
+               config::to_string(pressure::pick_preconditioner<D>(c.numerics.preconditioner,
+                                                                  sim.particles().kind)),
+               pressure::pressure_rows(sim.particles().kind), config::auto_amg_rows(D));
   for (const auto& m : c.materials)
     if (m.kind == config::Kind::Fluid)
       fmt::print("#   material {}: kinematic viscosity {} m^2/s = dynamic {} Pa s\n", m.name,

@@ -166,11 +166,8 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
   }
   // The preconditioner of the last step taken here; before any (a restart at its end), what
   // auto stands for with the particles there are.
-  long rows = 0;
-  for (Index i = 0; i < sim.particles().size(); ++i)
-    rows += sim.particles().kind[i] != config::Kind::Dummy;
   config::Preconditioner used_pc =
-      config::resolve_preconditioner(c.numerics.preconditioner, rows, D);
+      pressure::pick_preconditioner<D>(c.numerics.preconditioner, sim.particles().kind);
   g_stop_signal.store(0);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);

@@ -25,6 +25,8 @@
 // impulse is clamped once to |J_ij| <= mu_ij N_ij dt, so friction may stop sliding but never
 // reverses it.
 #include <cstdint>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "talus/config/case.hpp"
@@ -76,7 +78,11 @@ class Friction {
     std::vector<Vec<D>> force;  // N/m^3
   };
   const Memory& memory() const { return memory_; }
-  void set_memory(Memory m) { memory_ = std::move(m); }
+  void set_memory(Memory m) {
+    if (m.key.size() != m.force.size())
+      throw std::invalid_argument("Friction::set_memory: keys and forces of different lengths");
+    memory_ = std::move(m);
+  }
 
  private:
   struct Pair {

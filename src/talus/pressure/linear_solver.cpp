@@ -79,7 +79,6 @@ void ConjugateGradient::factor_ic0(const CsrMatrix& a) {
 void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r,
                                              std::vector<Real>& z, config::Preconditioner p) {
   const Index n = a.n;
-  p = config::resolve_preconditioner(p, a.n, 2);
   if (p == config::Preconditioner::Jacobi) {
     par::for_each(n, [&](Index i) { z[i] = r[i] / a.diag[i]; });
     return;

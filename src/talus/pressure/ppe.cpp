@@ -127,12 +127,7 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
 
   PpeReport rep;
   rep.unknowns = m;
-  // auto: by the rows the system can have (every non-dummy particle), not by this step's
-  // unknowns, so that the pick does not follow the free surface (only lost particles change it).
-  Index rows = 0;
-  if (num.preconditioner == config::Preconditioner::Auto)
-    for (Index i = 0; i < n; ++i) rows += in.kind[i] != Kind::Dummy;
-  rep.preconditioner = config::resolve_preconditioner(num.preconditioner, rows, D);
+  rep.preconditioner = pick_preconditioner<D>(num.preconditioner, in.kind);
   rep.solve = cg_.solve(
       a_, b_, xk_, SolverOptions{num.ppe_tolerance, num.ppe_max_iterations, rep.preconditioner});
   std::fill(p.begin(), p.end(), 0.0);

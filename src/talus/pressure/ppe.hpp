@@ -39,6 +39,23 @@ struct PpeInput {
   Real dt;  // s
 };
 
+// Rows the pressure system can have: every non-dummy particle (its unknowns are those of them not
+// on the free surface). numerics.preconditioner auto picks by this count, not by a step's
+// unknowns, so that the pick does not follow the free surface (only lost particles change it).
+inline Index pressure_rows(const std::vector<config::Kind>& kind) {
+  Index rows = 0;
+  for (const auto k : kind) rows += k != config::Kind::Dummy;
+  return rows;
+}
+
+// The preconditioner p stands for in a system of these particles (p itself unless auto).
+template <int D>
+config::Preconditioner pick_preconditioner(config::Preconditioner p,
+                                           const std::vector<config::Kind>& kind) {
+  if (p != config::Preconditioner::Auto) return p;
+  return config::resolve_preconditioner(p, pressure_rows(kind), D);
+}
+
 struct PpeReport {
   Index unknowns = 0;
   config::Preconditioner preconditioner = config::Preconditioner::Jacobi;  // the one used

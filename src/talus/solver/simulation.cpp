@@ -434,8 +434,6 @@ void Simulation<D>::restore(const SimState<D>& s) {
   u_prev_ = s.u_prev;
   accel_prev_ = s.accel_prev;
   pressure_acc_ = s.pressure_acc;
-  if (s.friction_keys.size() != s.friction_forces.size())
-    throw std::invalid_argument("restore: friction keys and forces of different lengths");
   friction_.set_memory({s.friction_keys, s.friction_forces});
   refresh_material_arrays();
 }
