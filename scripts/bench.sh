@@ -120,10 +120,12 @@ predictor 3 %, number density and free surface 2 %, collisions 1 %.
 | ... and candidates compacted without a branch, scratch kept between builds (c457e3a) | neighbours 0.91 -> 0.65 ms/step; step 3.58 -> 3.40 (3.32-3.89) ms | same |
 | IC(0) factor without per-row allocations; CG fuses A p with p.q and the x, r update with r.r; loops below the threshold skip the OpenMP runtime (1c38024) | `ppe_setup/1/1` (IC(0) factor) 0.308 -> 0.137 ms; `ppe_setup_solve/1/1` 2.59 -> 1.99 ms (an earlier interleaved pair under a changing load: 2.35 -> 2.51, inconclusive for the fusion alone) | micro benchmarks, 5 repetitions, medians |
 | one-thread neighbour search fills the list in place; list grows by an estimate, not by doubling; VTU file composed in one exactly sized buffer (f0ec16b, e2d13d4, c9a6e48, a166dad) | peak memory 2D (fluid2 at l0/16, 481 938 particles) 1370 -> 1214 bytes/particle; 3D (dam-break-3d, l0 = 2.5 mm, 299 228 particles) 2073 -> 1420 bytes/particle | `/usr/bin/time -f %M`, 2 steps, AMG |
+| AMG: the PPE writes its rows as lower part, diagonal, upper part when AMG is used, and every coarse operator is reordered so, so that the Gauss-Seidel sweeps read each level in place instead of from a reordered copy; the Galerkin scratch (A P) is released after each setup (session 5) | peak memory 2D (fluid2 at l0/16) 1215 -> 946 bytes/particle, at l0/8 1222 -> 944; 3D (dam-break-3d, l0 = 2.5 mm) 1421 -> 1187; PPE at l0/4 23.7-25.0 -> 23.5-27.9 ms/step, at l0/8 125-127 -> 122-124 (the copy gone saves what re-allocating the scratch costs) | `/usr/bin/time -f %M`, 2 steps, AMG; PPE phase of the first 60 / 15 steps, 3 / 2 interleaved runs |
 | IC(0) sweeps multiplying by a stored inverse diagonal (1fe999a, **reverted** in 0b53eec) | solve 1.6 -> 1.22 ms at 3k particles, but round-off changed the solid2 collapse enough to fail a verification test (docs/method-choices.md) | - |
 
 All kept changes leave the IC(0) path bit for bit unchanged at a given thread count (VTU frames
-of fluid2 after 500 steps compared with `cmp`; AMG at 2 threads likewise).
+of fluid2 after 500 steps compared with `cmp`). The in-place AMG layout changes AMG runs by
+round-off only (the matrix rows are summed in another order); before it, AMG was unchanged too.
 
 Whole run, before against after: paper/fluid2 to t = 1 s, fixed dt 2e-4 s (5000 steps), default
 IC(0), 1 thread, 3 interleaved runs, load average 4.4-5.8: **5.19 ms/step (4.85-5.77) before,

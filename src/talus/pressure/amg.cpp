@@ -185,30 +185,74 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, std::vector<In
 // Forward Gauss-Seidel from x = 0, x = (D + L)^-1 b, and the residual it leaves,
 // t = b - A x = -U x (exact in exact arithmetic: (D + L) x = b): one pass over the matrix for
 // what would otherwise be a sweep and a product.
-template <class Split>
-void presmooth(const Split& s, const std::vector<Real>& b, std::vector<Real>& x,
+void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x,
                std::vector<Real>& t) {
-  const Index n = static_cast<Index>(s.inv_diag.size());
-  for (Index i = 0; i < n; ++i) {
+  for (Index i = 0; i < s.n; ++i) {
     Real v = b[i];
-    for (Index k = s.offset[i]; k < s.mid[i]; ++k) v -= s.val[k] * x[s.col[k]];
+    for (Index k = s.offset[i]; k < s.lo_end[i]; ++k) v -= s.val[k] * x[s.col[k]];
     x[i] = v * s.inv_diag[i];
   }
-  par::for_each(n, [&](Index i) {
+  par::for_each(s.n, [&](Index i) {
     Real v = 0.0;
-    for (Index k = s.mid[i]; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
+    for (Index k = s.lo_end[i] + s.skip; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
     t[i] = v;
   });
 }
 
 // Backward Gauss-Seidel sweep on x (the adjoint of the forward sweep).
-template <class Split>
-void postsmooth(const Split& s, const std::vector<Real>& b, std::vector<Real>& x) {
-  for (Index i = static_cast<Index>(s.inv_diag.size()) - 1; i >= 0; --i) {
+void postsmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x) {
+  for (Index i = s.n - 1; i >= 0; --i) {
     Real v = b[i];
-    for (Index k = s.offset[i]; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
+    for (Index k = s.offset[i]; k < s.lo_end[i]; ++k) v -= s.val[k] * x[s.col[k]];
+    for (Index k = s.lo_end[i] + s.skip; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
     x[i] = v * s.inv_diag[i];
   }
+}
+
+// Reorders every row of c, in place, to its entries left of the diagonal, the diagonal, the
+// entries right of it (each part in its previous order): the layout the sweeps read in place.
+void partition_rows(CsrMatrix& c, std::vector<Index>& col_tmp, std::vector<Real>& val_tmp) {
+  for (Index i = 0; i < c.n; ++i) {
+    const Index b = c.offset[i], e = c.offset[i + 1];
+    col_tmp.clear();
+    val_tmp.clear();
+    Index w = b;
+    for (Index k = b; k < e; ++k) {
+      if (c.col[k] < i) {
+        c.col[w] = c.col[k];
+        c.val[w++] = c.val[k];
+      } else {
+        col_tmp.push_back(c.col[k]);
+        val_tmp.push_back(c.val[k]);
+      }
+    }
+    for (size_t q = 0; q < col_tmp.size(); ++q)  // the diagonal, then the rest in order
+      if (col_tmp[q] == i) {
+        c.col[w] = col_tmp[q];
+        c.val[w++] = val_tmp[q];
+      }
+    for (size_t q = 0; q < col_tmp.size(); ++q)
+      if (col_tmp[q] != i) {
+        c.col[w] = col_tmp[q];
+        c.val[w++] = val_tmp[q];
+      }
+  }
+}
+
+// Whether every row of a lists its entries left of the diagonal, the diagonal, then the entries
+// right of it; diag_pos[i] is the diagonal's position when so.
+bool partitioned(const CsrMatrix& a, std::vector<Index>& diag_pos) {
+  diag_pos.resize(static_cast<size_t>(a.n));
+  for (Index i = 0; i < a.n; ++i) {
+    Index k = a.offset[i];
+    const Index end = a.offset[i + 1];
+    while (k < end && a.col[k] < i) ++k;
+    if (k == end || a.col[k] != i) return false;
+    diag_pos[i] = k;
+    for (Index q = k + 1; q < end; ++q)
+      if (a.col[q] <= i) return false;
+  }
+  return true;
 }
 
 void gauss_seidel_forward(const CsrMatrix& a, const std::vector<Real>& b, std::vector<Real>& x) {
@@ -251,19 +295,39 @@ void Amg::setup(const CsrMatrix& a) {
     transpose(L.p, nc, L.r);
     multiply(af, L.p, nc, marker_, ap_, false);
     multiply(L.r, ap_, nc, marker_, L.a, true);
+    partition_rows(L.a, row_col_, row_val_);
     ++nlev_;
     nnz_total += L.a.col.size();
     rows_total += L.a.n;
     theta *= 0.5;
   }
   coarse_factor(op(nlev_));
+  ap_ = CsrMatrix{};
   split_.resize(static_cast<size_t>(nlev_));
+  sweep_.resize(static_cast<size_t>(nlev_));
   for (int l = 0; l < nlev_; ++l) {
     const CsrMatrix& m = op(l);
     Split& s = split_[static_cast<size_t>(l)];
+    Sweep& v = sweep_[static_cast<size_t>(l)];
+    s.inv_diag.resize(static_cast<size_t>(m.n));
+    for (Index i = 0; i < m.n; ++i) s.inv_diag[i] = 1.0 / m.diag[i];
+    v.n = m.n;
+    v.inv_diag = s.inv_diag.data();
+    if (partitioned(m, s.mid)) {
+      // Laid out for the sweeps already (every coarse operator, and the fine matrix of the PPE
+      // for AMG): read in place, skipping each row's diagonal, instead of from a reordered copy.
+      s.offset.clear();
+      s.col.clear();
+      s.val.clear();
+      v.offset = m.offset.data();
+      v.col = m.col.data();
+      v.val = m.val.data();
+      v.lo_end = s.mid.data();
+      v.skip = 1;
+      continue;
+    }
     s.offset.resize(static_cast<size_t>(m.n) + 1);
     s.mid.resize(static_cast<size_t>(m.n));
-    s.inv_diag.resize(static_cast<size_t>(m.n));
     s.col.resize(m.col.size());
     s.val.resize(m.col.size());
     Index w = 0;
@@ -281,8 +345,12 @@ void Amg::setup(const CsrMatrix& a) {
           s.val[w++] = m.val[k];
         }
       s.offset[i + 1] = w;
-      s.inv_diag[i] = 1.0 / m.diag[i];
     }
+    v.offset = s.offset.data();
+    v.col = s.col.data();
+    v.val = s.val.data();
+    v.lo_end = s.mid.data();
+    v.skip = 0;
   }
   xw_.resize(static_cast<size_t>(nlev_) + 1);
   bw_.resize(static_cast<size_t>(nlev_) + 1);
@@ -356,7 +424,7 @@ void Amg::cycle(int l, const std::vector<Real>& b, std::vector<Real>& x) {
   }
   const CsrMatrix& a = op(l);
   const Level& L = levels_[static_cast<size_t>(l)];
-  const Split& s = split_[static_cast<size_t>(l)];
+  const Sweep& s = sweep_[static_cast<size_t>(l)];
   std::vector<Real>& t = tw_[l];
   presmooth(s, b, x, t);
   L.r.multiply(t, bw_[l + 1]);

@@ -13,6 +13,12 @@
 // took 23 instead of 10 iterations per step over a run). Coarsening stops at kCoarsest unknowns
 // (or when it stalls); the coarsest level is solved by dense Cholesky.
 //
+// Memory: the sweeps read every level in place when its rows are laid out lower part, diagonal,
+// upper part (every coarse operator is reordered so after its Galerkin product; the PPE writes the
+// fine matrix so for AMG); another fine matrix is swept from a reordered copy. The Galerkin
+// scratch A P is released after each setup (docs/performance-notes.md, "Where the 2D memory
+// goes").
+//
 // Application: one V(1,1) cycle with a forward Gauss-Seidel sweep before and a backward sweep
 // after the coarse correction. The backward sweep is the adjoint of the forward one and every
 // coarse operator is symmetric positive definite and solved the same way (exactly on the
@@ -45,6 +51,15 @@ class Amg {
   static constexpr Index kCoarsest = 100;  // stop coarsening at this many unknowns
   static constexpr Real kTheta = 0.08;     // strength threshold on the fine level
 
+  // What a Gauss-Seidel sweep of one level reads: row i's entries left of the diagonal are
+  // [offset[i], lo_end[i]), those right of it [lo_end[i] + skip, offset[i + 1]) (skip 1 steps
+  // over a diagonal stored in between).
+  struct Sweep {
+    Index n = 0, skip = 0;
+    const Index *offset = nullptr, *lo_end = nullptr, *col = nullptr;
+    const Real *val = nullptr, *inv_diag = nullptr;
+  };
+
  private:
   struct Level {  // the transfer from level l to l + 1 and the operator of level l + 1
     CsrMatrix p;  // prolongation, n_l x n_{l+1}
@@ -52,7 +67,9 @@ class Amg {
     CsrMatrix a;  // A_{l+1} = P^T A_l P
   };
   // Off-diagonal entries of a level's operator, each row's j < i part first (original order
-  // within each part), and the inverse diagonal: what the Gauss-Seidel sweeps read.
+  // within each part), and the inverse diagonal: what the Gauss-Seidel sweeps read. A fine
+  // matrix already laid out lower | diagonal | upper in every row (the PPE's layout for AMG) is
+  // read in place: then only mid (the diagonal's position) and inv_diag are kept.
   struct Split {
     std::vector<Index> offset,
         mid;  // row i: lower part [offset[i], mid[i]), upper to offset[i+1]
@@ -68,6 +85,7 @@ class Amg {
   std::vector<Level> levels_;                    // levels_[0 .. nlev_ - 1] in use
   int nlev_ = 0;                                 // coarse levels
   std::vector<Split> split_;                     // per level except the coarsest
+  std::vector<Sweep> sweep_;                     // views of split_ (or of the fine matrix)
   std::vector<std::vector<Real>> xw_, bw_, tw_;  // per-level workspace
   // Dense Cholesky factor of the coarsest operator (row-major lower triangle), or empty when the
   // coarsest level is too large and is smoothed instead.
@@ -77,6 +95,8 @@ class Amg {
   std::vector<Index> agg_, first_pass_, marker_;
   std::vector<std::uint8_t> strong_;
   std::vector<Real> dfilt_;
+  std::vector<Index> row_col_;  // one row being partitioned
+  std::vector<Real> row_val_;
   CsrMatrix ap_;
   AmgStats stats_;
 };

@@ -65,14 +65,27 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
       particle_of_.push_back(i);
     }
   const Index m = static_cast<Index>(particle_of_.size());
+  const auto pc = pick_preconditioner<D>(num.preconditioner, in.kind);
+  // Row layout. For IC(0) and Jacobi: the diagonal first, then the neighbours in list order. For
+  // AMG: the neighbours of lower unknown index, the diagonal, the higher ones (each part in list
+  // order), so that the multigrid's Gauss-Seidel sweeps read the fine level in place instead of
+  // from a reordered copy (amg.hpp).
+  const bool partitioned = pc == config::Preconditioner::Amg;
   a_.n = m;
   a_.offset.assign(static_cast<size_t>(m) + 1, 0);
+  lower_.resize(partitioned ? static_cast<size_t>(m) : 0);
   par::for_each(m, [&](Index r) {
     const Index i = particle_of_[r];
-    Index c = 1;
-    for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k)
-      if (unknown_of_[s.nl.index[k]] >= 0 && s.w(k) > 0.0) ++c;
+    Index c = 1, lo = 0;
+    for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
+      const Index u = unknown_of_[s.nl.index[k]];
+      if (u >= 0 && s.w(k) > 0.0) {
+        ++c;
+        lo += u < r ? 1 : 0;
+      }
+    }
     a_.offset[r + 1] = c;
+    if (partitioned) lower_[r] = lo;
   });
   for (Index r = 0; r < m; ++r) a_.offset[r + 1] += a_.offset[r];
   a_.col.resize(static_cast<size_t>(a_.offset[m]));
@@ -88,7 +101,9 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
   par::for_each(m, [&](Index r) {
     const Index i = particle_of_[r];
     Index w = a_.offset[r];
-    const Index diag_pos = w++;
+    const Index diag_pos = partitioned ? w + lower_[r] : w;
+    Index w_hi = diag_pos + 1;  // next upper entry when partitioned
+    if (!partitioned) ++w;
     Real diag = alpha_dt2;
     for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
       const Index j = s.nl.index[k];
@@ -97,10 +112,12 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
       if (wk <= 0.0) continue;
       const Real c = a_lap * wk * 2.0 / (in.rho[i] + in.rho[j]);
       diag += c;
-      if (unknown_of_[j] >= 0) {
-        a_.col[w] = unknown_of_[j];
-        a_.val[w] = -c;
-        ++w;
+      const Index u = unknown_of_[j];
+      if (u >= 0) {
+        Index& at = (partitioned && u > r) ? w_hi : w;
+        a_.col[at] = u;
+        a_.val[at] = -c;
+        ++at;
       }
     }
     a_.col[diag_pos] = r;
@@ -127,7 +144,7 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
 
   PpeReport rep;
   rep.unknowns = m;
-  rep.preconditioner = pick_preconditioner<D>(num.preconditioner, in.kind);
+  rep.preconditioner = pc;
   rep.solve = cg_.solve(
       a_, b_, xk_, SolverOptions{num.ppe_tolerance, num.ppe_max_iterations, rep.preconditioner});
   std::fill(p.begin(), p.end(), 0.0);

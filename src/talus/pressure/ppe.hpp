@@ -84,6 +84,7 @@ class PressureSolver {
   CsrMatrix a_;
   std::vector<Real> b_, xk_;
   std::vector<Index> unknown_of_, particle_of_;
+  std::vector<Index> lower_;  // entries left of the diagonal in each row (AMG layout only)
   ConjugateGradient cg_;
 };
 

@@ -2,6 +2,7 @@
 // as the problem grows (where IC(0) grows like sqrt(N)), symmetry, agreement with IC(0).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -84,10 +85,10 @@ pressure::PpeReport solve_block(pressure::PressureSolver<2>& ppe, int m,
 }
 
 // The PPE matrix of an m x m particle block with its outer layer Dirichlet, as in the solver.
-CsrMatrix ppe_block(int m) {
+CsrMatrix ppe_block(int m, Preconditioner layout = Preconditioner::Jacobi) {
   config::Numerics num;
-  num.preconditioner = Preconditioner::Jacobi;
-  num.ppe_max_iterations = 1;  // only the assembled matrix is wanted
+  num.preconditioner = layout;  // sets the row layout (diagonal first, or in place for AMG)
+  num.ppe_max_iterations = 1;   // only the assembled matrix is wanted
   pressure::PressureSolver<2> ppe;
   solve_block(ppe, m, num, false, 0.0);
   return ppe.matrix();
@@ -169,6 +170,54 @@ TEST(Amg, PreconditionerIsSymmetricPositiveDefinite) {
   EXPECT_NEAR(uv, vu, 1e-12 * std::sqrt(dot(mu, mu) * dot(v, v)));
   EXPECT_GT(dot(u, mu), 0.0);
   EXPECT_GT(dot(v, mv), 0.0);
+}
+
+TEST(Amg, PpeLaysOutItsRowsForTheSweepsAndAmgReadsThemInPlace) {
+  // With AMG the PPE writes each row as lower | diagonal | upper, so the fine sweeps need no
+  // reordered copy of the matrix. The entries must be those of the usual layout (the same value
+  // bit for bit per row and column), and AMG must work on it as well as on the copy: both
+  // layouts solve to 1e-10 (their solutions then agree to cond |r|/|b|, about 1e-7 here: 1e-6,
+  // as above) in iteration counts within 10 % of each other (the aggregation may break ties
+  // between equal entries in another order), and the cycle stays symmetric.
+  const CsrMatrix usual = ppe_block(60), inplace = ppe_block(60, Preconditioner::Amg);
+  ASSERT_EQ(usual.n, inplace.n);
+  ASSERT_EQ(usual.offset, inplace.offset);
+  for (Index i = 0; i < usual.n; ++i) {
+    std::vector<std::pair<Index, Real>> ru, ri;
+    for (Index k = usual.offset[i]; k < usual.offset[i + 1]; ++k)
+      ru.emplace_back(usual.col[k], usual.val[k]);
+    Index seen_diag = 0;
+    for (Index k = inplace.offset[i]; k < inplace.offset[i + 1]; ++k) {
+      const Index c = inplace.col[k];
+      if (c == i) ++seen_diag;
+      ASSERT_TRUE(seen_diag ? c >= i : c < i) << "row " << i << " not lower | diag | upper";
+      ri.emplace_back(c, inplace.val[k]);
+    }
+    ASSERT_EQ(seen_diag, 1) << i;
+    std::sort(ru.begin(), ru.end());
+    std::sort(ri.begin(), ri.end());
+    ASSERT_EQ(ru, ri) << "row " << i;
+    ASSERT_EQ(usual.diag[i], inplace.diag[i]);
+  }
+  const auto b = random_vector(usual.n, 7);
+  std::vector<Real> xu, xi;
+  const auto ru = solve(usual, b, Preconditioner::Amg, xu, 1e-10);
+  const auto ri = solve(inplace, b, Preconditioner::Amg, xi, 1e-10);
+  ASSERT_TRUE(ru.converged);
+  ASSERT_TRUE(ri.converged);
+  EXPECT_LE(std::abs(ri.iterations - ru.iterations), std::max(1, ru.iterations / 10))
+      << ri.iterations << " in place against " << ru.iterations;
+  Real d2 = 0;
+  for (size_t i = 0; i < xu.size(); ++i) d2 += (xu[i] - xi[i]) * (xu[i] - xi[i]);
+  EXPECT_LT(std::sqrt(d2 / dot(xu, xu)), 1e-6);
+  pressure::Amg amg;
+  amg.setup(inplace);
+  const auto u = random_vector(inplace.n, 1), v = random_vector(inplace.n, 2);
+  std::vector<Real> mu, mv;
+  amg.apply(u, mu);
+  amg.apply(v, mv);
+  EXPECT_NEAR(dot(mu, v), dot(u, mv), 1e-12 * std::sqrt(dot(mu, mu) * dot(v, v)));
+  EXPECT_GT(dot(u, mu), 0.0);
 }
 
 TEST(Amg, SetupOnANewMatrixForgetsTheOldOne) {
