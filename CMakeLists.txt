@@ -20,11 +20,6 @@ find_package(spdlog REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(GTest REQUIRED)
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE TALUS_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT TALUS_GIT_REV)
-  set(TALUS_GIT_REV "unknown")
-endif()
 
 # Flags for our own code only.
 set(TALUS_WARNINGS -Wall -Wextra -Werror)
@@ -33,8 +28,7 @@ target_compile_options(talus_flags INTERFACE ${TALUS_WARNINGS})
 target_compile_features(talus_flags INTERFACE cxx_std_20)
 target_include_directories(talus_flags INTERFACE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(talus_flags INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
-target_compile_definitions(talus_flags INTERFACE TALUS_VERSION="${PROJECT_VERSION}"
-                                                 TALUS_GIT_REV="${TALUS_GIT_REV}")
+target_compile_definitions(talus_flags INTERFACE TALUS_VERSION="${PROJECT_VERSION}")
 if(TALUS_SANITIZE)
   target_compile_options(talus_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                -fno-sanitize-recover=undefined)
@@ -70,7 +64,19 @@ talus_module(geometry DEPS talus_config fmt::fmt)
 talus_module(solver DEPS talus_pressure talus_models talus_geometry)
 talus_module(analysis DEPS talus_config)
 talus_module(io DEPS talus_config yaml-cpp fmt::fmt)
-talus_module(app DEPS talus_solver talus_io talus_analysis CLI11::CLI11 fmt::fmt spdlog::spdlog)
+# The git revision, found at every build (not at configure time): cmake/revision.cmake.
+set(TALUS_REVISION_CPP ${CMAKE_BINARY_DIR}/generated/revision.cpp)
+add_custom_target(talus_revision_file
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${TALUS_REVISION_CPP}
+                          -P ${CMAKE_SOURCE_DIR}/cmake/revision.cmake
+                  BYPRODUCTS ${TALUS_REVISION_CPP}
+                  COMMENT "Checking the git revision" VERBATIM)
+add_library(talus_revision STATIC ${TALUS_REVISION_CPP})
+add_dependencies(talus_revision talus_revision_file)
+target_link_libraries(talus_revision PUBLIC talus_flags)
+
+talus_module(app DEPS talus_solver talus_io talus_analysis talus_revision CLI11::CLI11 fmt::fmt
+             spdlog::spdlog)
 
 add_executable(talus src/talus/app/main/main.cpp)
 target_link_libraries(talus PRIVATE talus_app)

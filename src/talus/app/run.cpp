@@ -13,6 +13,7 @@
 #include "talus/app/commands.hpp"
 #include "talus/core/error.hpp"
 #include "talus/core/parallel.hpp"
+#include "talus/core/revision.hpp"
 #include "talus/io/atomic_file.hpp"
 #include "talus/io/case_reader.hpp"
 #include "talus/io/checkpoint.hpp"
@@ -287,7 +288,7 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
 
   const auto& pt = sim.phase_times();
   io::Json run = io::Json::object();
-  run.set("version", TALUS_VERSION).set("git_revision", TALUS_GIT_REV);
+  run.set("version", TALUS_VERSION).set("git_revision", git_revision());
   run.set("command_line", opt.command_line).set("threads", par::max_threads());
   run.set("case", c.name).set("dimension", D);
   run["derived"]

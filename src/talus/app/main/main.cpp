@@ -6,11 +6,12 @@
 
 #include "talus/app/commands.hpp"
 #include "talus/core/error.hpp"
+#include "talus/core/revision.hpp"
 
 int main(int argc, char** argv) {
   using namespace talus;
   CLI::App cli{"Talus: solid-particle MPS for sediment collapse, flow and deposition"};
-  cli.set_version_flag("--version", std::string(TALUS_VERSION) + " (" + TALUS_GIT_REV + ")");
+  cli.set_version_flag("--version", std::string(TALUS_VERSION) + " (" + git_revision() + ")");
   cli.require_subcommand(1);
 
   app::RunOptions ro;
