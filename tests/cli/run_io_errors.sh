@@ -58,6 +58,18 @@ skip() { printf 'SKIP %s (%s)\n' "$1" "$2"; }
 
 steps=(--max-steps 2 -q)
 
+# Command-line options are held to the case's own rules, and a refused run writes nothing (a
+# case.resolved.yaml with time.end below time.output_interval could not be read back).
+expect end-time-below-output-interval 2 "time.output_interval|after --end-time" -- \
+  run "$case_file" --out "$tmp/short" --end-time 1e-6
+also '[ ! -e "$tmp/short" ]' "the output folder was created"
+report end-time-below-output-interval
+
+expect output-interval-zero 2 "time.output_interval|a number > 0" -- \
+  run "$case_file" --out "$tmp/zero" --output-interval 0
+also '[ ! -e "$tmp/zero" ]' "the output folder was created"
+report output-interval-zero
+
 # A non-empty output folder is refused without --force, and left as it was.
 mkdir -p "$tmp/full"
 echo keep > "$tmp/full/keep.txt"
