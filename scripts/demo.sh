@@ -19,9 +19,15 @@ $py scripts/figures.py martin-moyce --runs "$out/fluid2" "$out/fluid1" --labels 
   --L 0.15 --H 0.30 --data ../shared/data --out "$out/martin_moyce.png"
 $py scripts/figures.py deposits --runs "$out/solid1" "$out/solid2" --labels Solid1 Solid2 \
   --out "$out/deposits.png"
-# Eq. 11 of the paper, tan(theta) = mu: the quasi-static gate test over the friction coefficient.
-MUS="0.2 0.4 0.6 0.8" scripts/repose_sweep.sh "$talus" "$out/repose-gate" \
-  cases/repose-gate/case.yaml | tee "$out/repose-gate.md"
+# Eq. 11 of the paper, tan(theta) = mu: the quasi-static gate test over the friction coefficient,
+# to 9 s (2 s after the gate stops), two frictions at a time. The case's time step (1e-4 s, see
+# cases/repose-gate/README.md) makes this the long part of the demo, about 50 minutes on 2 cores;
+# GATE=0 leaves it out.
+if [ "${GATE:-1}" != 0 ]; then
+  echo "== repose-gate (mu 0.2, 0.4, 0.6, 0.8; about 50 minutes; GATE=0 skips it)"
+  MUS="0.2 0.4 0.6 0.8" JOBS=2 END=9 scripts/repose_sweep.sh "$talus" "$out/repose-gate" \
+    cases/repose-gate/case.yaml | tee "$out/repose-gate.md"
+fi
 echo
 echo "figures: $out/snapshots.png (paper fig. 4 a-d), $out/martin_moyce.png, $out/deposits.png,"
 echo "  $out/repose-gate/repose_sweep.png (tan(theta) against mu, the gate test)"

@@ -3,7 +3,8 @@
 # quasi-static test is cases/repose-gate/case.yaml): runs it for each friction coefficient in MUS
 # (default 0.1 .. 0.8) to settling or END seconds (default: the case's end time) at particle
 # spacing SPACING (m, default: the case's), measures the angle with `talus repose`, writes a
-# Markdown table to stdout and the plot tan(theta) against mu to OUT/repose_sweep.png.
+# Markdown table to stdout and the plot tan(theta) against mu to OUT/repose_sweep.png. JOBS
+# (default 1) runs that many frictions side by side, each on one OpenMP thread.
 #   scripts/repose_sweep.sh TALUS OUT [CASE]
 set -euo pipefail
 talus=${1:-build/talus}
@@ -15,17 +16,29 @@ mkdir -p "$out"
 extra=()
 [ -n "${END:-}" ] && extra+=(--end-time "$END")
 [ -n "${SPACING:-}" ] && extra+=(--set "particle_spacing=$SPACING")
-runs=()
-for mu in $mus; do
-  d="$out/mu-$mu"
+jobs=${JOBS:-1}
+run_one() {  # mu
+  local d="$out/mu-$1"
   # A run that stops on a numerical failure still leaves its frames; the table says so.
   if ! "$talus" run "$case_file" --out "$d" --force -q "${extra[@]}" \
-    --set "materials.soil.friction_coefficient=$mu" 2> "$d.stderr"; then
-    echo "warning: mu = $mu stopped early: $(head -c 300 "$d.stderr")" >&2
+    --set "materials.soil.friction_coefficient=$1" 2> "$d.stderr"; then
+    echo "warning: mu = $1 stopped early: $(head -c 300 "$d.stderr")" >&2
   fi
   "$talus" repose "$d" > /dev/null
-  runs+=("$d")
+}
+runs=()
+pids=()
+for mu in $mus; do
+  runs+=("$out/mu-$mu")
+  if [ "$jobs" -le 1 ]; then
+    run_one "$mu"
+    continue
+  fi
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+  OMP_NUM_THREADS=1 run_one "$mu" &
+  pids+=($!)
 done
+for p in "${pids[@]}"; do wait "$p" || true; done
 $py - "${runs[@]}" <<'PY'
 import json, math, sys
 print("| mu | t (s) | angle (deg) | atan(mu) (deg) | tan(theta)/mu | upper / lower half (deg) | runout (Lf-L0)/L0 | height / L0 | wedge | largest solid speed (m/s) |")

@@ -19,10 +19,12 @@ for c in solid1 solid2; do
   "$talus" repose "$out/$c" > "$out/$c.repose.txt"
 done
 scripts/repose_sweep.sh "$talus" "$out/repose-sweep" > "$out/repose-sweep.md"
-# The quasi-static test (issue 5): the gate, at the paper's l0 and at half of it.
-MUS="0.2 0.4 0.6 0.8" scripts/repose_sweep.sh "$talus" "$out/gate-5mm" cases/repose-gate/case.yaml \
-  > "$out/gate-5mm.md"
-MUS="0.2 0.4 0.6 0.8" SPACING=0.0025 scripts/repose_sweep.sh "$talus" "$out/gate-2.5mm" \
+# The quasi-static test (issue 5): the gate, at the paper's l0 and at half of it, two frictions
+# at a time. At the case's time step (1e-4 s) a 5 mm run takes about 25 minutes on one core and a
+# 2.5 mm run several times that: this is most of the hours of `make validate`.
+MUS="0.2 0.4 0.6 0.8" JOBS=2 scripts/repose_sweep.sh "$talus" "$out/gate-5mm" \
+  cases/repose-gate/case.yaml > "$out/gate-5mm.md"
+MUS="0.2 0.4 0.6 0.8" JOBS=2 SPACING=0.0025 scripts/repose_sweep.sh "$talus" "$out/gate-2.5mm" \
   cases/repose-gate/case.yaml > "$out/gate-2.5mm.md"
 for c in solid1 solid2; do
   "$talus" run "cases/paper/$c.yaml" --out "$out/$c-2.5mm" --force --end-time 4 \

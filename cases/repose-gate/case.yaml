@@ -10,7 +10,8 @@ domain:                            # m
   min: [-0.05, -0.05]
   max: [1.05, 1.20]
 time:
-  end: 9.0                         # s: the gate clears the column at 6.7 s, then 2 s at rest
+  end: 11.0                        # s: the gate clears the column by 6.7 s; a mu >= 0.6 column
+                                   # fails only then, so the hold is measured over 9 -> 11 s
   output_interval: 0.25            # s
 materials:
   - name: soil
@@ -41,8 +42,13 @@ geometry:
         start: 0.0                 # s
         stop: 7.0                  # s: 0.35 m of lift, clear of the 0.30 m column
 numerics:
-  # A particle thrown off the heap over the far wall must not end a 9 s run (as the paper
+  # A particle thrown off the heap over the far wall must not end the run (as the paper
   # cases allow): at most 10 of the 1 800 may leave the domain.
   max_lost_particles: 10
+  # The heap's angle converges with the time step: friction applied after the pressure
+  # correction makes the pressure ring in an uneven packing, and the heap creeps by an O(dt)
+  # error. At l0 = 5 mm, mu = 0.4: tan(theta)/mu 0.53 / 0.76 / 1.09 at dt 1e-3 / 2.5e-4 / 1e-4 s
+  # (docs/solid-model.md, "Session 5"). 1e-4 s is 10 x the steps of the default cap.
+  dt_max: 1.0e-4                   # s
   friction:
     stage: corrected
