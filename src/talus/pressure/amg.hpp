@@ -42,6 +42,15 @@ struct AmgStats {
 
 class Amg {
  public:
+  Amg() = default;
+  // The sweeps hold pointers into the hierarchy (and into the fine matrix): a copy would point
+  // into the original. Moving keeps every vector's storage, so it is allowed.
+  Amg(const Amg&) = delete;
+  Amg& operator=(const Amg&) = delete;
+  Amg(Amg&&) = default;
+  Amg& operator=(Amg&&) = default;
+  ~Amg() = default;
+
   // Builds the hierarchy for a; a must stay alive and unchanged while apply() is used.
   void setup(const CsrMatrix& a);
   // z = M^-1 r (one V-cycle from z = 0); r and z have a.n entries.
