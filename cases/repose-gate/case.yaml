@@ -48,7 +48,8 @@ numerics:
   # The heap's angle converges with the time step: friction applied after the pressure
   # correction makes the pressure ring in an uneven packing, and the heap creeps by an O(dt)
   # error. At l0 = 5 mm, mu = 0.4: tan(theta)/mu 0.53 / 0.76 / 1.09 at dt 1e-3 / 2.5e-4 / 1e-4 s
-  # (docs/solid-model.md, "Session 5"). 1e-4 s is 10 x the steps of the default cap.
+  # (docs/solid-model.md, "Session 5"). 1e-4 s is 10 x the steps of the default cap. At
+  # l0 = 2.5 mm it is not small enough (0.52 at 1e-4 s): the step needed shrinks with l0.
   dt_max: 1.0e-4                   # s
   friction:
     stage: corrected
