@@ -370,16 +370,16 @@ int run(const RunOptions& opt) {
   if (opt.checkpoint_every)  // the command line wins over the case; 0 turns checkpoints off
     c.output.checkpoint_every =
         *opt.checkpoint_every > 0 ? opt.checkpoint_every : std::optional<long>();
-  // The options above are checked by the case's own rules, so that a run never starts from (and
-  // writes as case.resolved.yaml) a case that `talus check` or `talus repose` would reject.
-  if (opt.end_time || opt.output_interval || opt.max_steps) {
-    std::vector<std::string> bad;
-    for (const auto& issue : config::validate(c))
-      bad.push_back(fmt::format(
-          "{}: {}: found '{}', expected {} (after --end-time / --output-interval / --max-steps)",
-          opt.case_file, issue.path, issue.found, issue.expected));
-    if (!bad.empty()) throw CaseError(bad);
-  }
+  // The options above are held to the case's own rules (read_case has checked the rest), so that
+  // a run never starts from, and writes as case.resolved.yaml, a case that `talus check` or
+  // `talus repose` would reject.
+  std::vector<std::string> bad;
+  for (const auto& issue : config::validate(c))
+    bad.push_back(
+        fmt::format("{}: {}: found '{}', expected {} (after --end-time / "
+                    "--output-interval / --max-steps / --checkpoint-every)",
+                    opt.case_file, issue.path, issue.found, issue.expected));
+  if (!bad.empty()) throw CaseError(bad);
   if (opt.threads > 0) par::set_threads(opt.threads);
 
   std::error_code ec;

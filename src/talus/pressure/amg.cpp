@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "talus/core/parallel.hpp"
 
@@ -189,12 +190,12 @@ void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real
                std::vector<Real>& t) {
   for (Index i = 0; i < s.n; ++i) {
     Real v = b[i];
-    for (Index k = s.offset[i]; k < s.lo_end[i]; ++k) v -= s.val[k] * x[s.col[k]];
+    for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * x[s.col[k]];
     x[i] = v * s.inv_diag[i];
   }
   par::for_each(s.n, [&](Index i) {
     Real v = 0.0;
-    for (Index k = s.lo_end[i] + s.skip; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
+    for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
     t[i] = v;
   });
 }
@@ -203,8 +204,8 @@ void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real
 void postsmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x) {
   for (Index i = s.n - 1; i >= 0; --i) {
     Real v = b[i];
-    for (Index k = s.offset[i]; k < s.lo_end[i]; ++k) v -= s.val[k] * x[s.col[k]];
-    for (Index k = s.lo_end[i] + s.skip; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
+    for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * x[s.col[k]];
+    for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
     x[i] = v * s.inv_diag[i];
   }
 }
@@ -305,52 +306,23 @@ void Amg::setup(const CsrMatrix& a) {
   ap_ = CsrMatrix{};
   split_.resize(static_cast<size_t>(nlev_));
   sweep_.resize(static_cast<size_t>(nlev_));
+  fine_sorted_ = CsrMatrix{};
   for (int l = 0; l < nlev_; ++l) {
-    const CsrMatrix& m = op(l);
     Split& s = split_[static_cast<size_t>(l)];
-    Sweep& v = sweep_[static_cast<size_t>(l)];
-    s.inv_diag.resize(static_cast<size_t>(m.n));
-    for (Index i = 0; i < m.n; ++i) s.inv_diag[i] = 1.0 / m.diag[i];
-    v.n = m.n;
-    v.inv_diag = s.inv_diag.data();
-    if (partitioned(m, s.mid)) {
-      // Laid out for the sweeps already (every coarse operator, and the fine matrix of the PPE
-      // for AMG): read in place, skipping each row's diagonal, instead of from a reordered copy.
-      s.offset.clear();
-      s.col.clear();
-      s.val.clear();
-      v.offset = m.offset.data();
-      v.col = m.col.data();
-      v.val = m.val.data();
-      v.lo_end = s.mid.data();
-      v.skip = 1;
-      continue;
+    // Every coarse operator is laid out for the sweeps (partition_rows above), and so is the
+    // PPE's fine matrix for AMG; another fine matrix is swept from a reordered copy.
+    const CsrMatrix* m = &op(l);
+    if (!partitioned(*m, s.diag_pos)) {
+      fine_sorted_ = *m;
+      partition_rows(fine_sorted_, row_col_, row_val_);
+      m = &fine_sorted_;
+      if (!partitioned(*m, s.diag_pos))
+        throw std::invalid_argument("Amg::setup: a matrix row without its diagonal entry");
     }
-    s.offset.resize(static_cast<size_t>(m.n) + 1);
-    s.mid.resize(static_cast<size_t>(m.n));
-    s.col.resize(m.col.size());
-    s.val.resize(m.col.size());
-    Index w = 0;
-    s.offset[0] = 0;
-    for (Index i = 0; i < m.n; ++i) {
-      for (Index k = m.offset[i]; k < m.offset[i + 1]; ++k)
-        if (m.col[k] < i) {
-          s.col[w] = m.col[k];
-          s.val[w++] = m.val[k];
-        }
-      s.mid[i] = w;
-      for (Index k = m.offset[i]; k < m.offset[i + 1]; ++k)
-        if (m.col[k] > i) {
-          s.col[w] = m.col[k];
-          s.val[w++] = m.val[k];
-        }
-      s.offset[i + 1] = w;
-    }
-    v.offset = s.offset.data();
-    v.col = s.col.data();
-    v.val = s.val.data();
-    v.lo_end = s.mid.data();
-    v.skip = 0;
+    s.inv_diag.resize(static_cast<size_t>(m->n));
+    for (Index i = 0; i < m->n; ++i) s.inv_diag[i] = 1.0 / m->diag[i];
+    sweep_[static_cast<size_t>(l)] = Sweep{m->n,          m->offset.data(), s.diag_pos.data(),
+                                           m->col.data(), m->val.data(),    s.inv_diag.data()};
   }
   xw_.resize(static_cast<size_t>(nlev_) + 1);
   bw_.resize(static_cast<size_t>(nlev_) + 1);

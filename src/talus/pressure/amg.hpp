@@ -13,9 +13,9 @@
 // took 23 instead of 10 iterations per step over a run). Coarsening stops at kCoarsest unknowns
 // (or when it stalls); the coarsest level is solved by dense Cholesky.
 //
-// Memory: the sweeps read every level in place when its rows are laid out lower part, diagonal,
-// upper part (every coarse operator is reordered so after its Galerkin product; the PPE writes the
-// fine matrix so for AMG); another fine matrix is swept from a reordered copy. The Galerkin
+// Memory: the sweeps read every level in place, its rows laid out lower part, diagonal, upper part
+// (every coarse operator is reordered so after its Galerkin product; the PPE writes the fine
+// matrix so for AMG); another fine matrix is swept from a reordered copy. The Galerkin
 // scratch A P is released after each setup (docs/performance-notes.md, "Where the 2D memory
 // goes").
 //
@@ -60,12 +60,12 @@ class Amg {
   static constexpr Index kCoarsest = 100;  // stop coarsening at this many unknowns
   static constexpr Real kTheta = 0.08;     // strength threshold on the fine level
 
-  // What a Gauss-Seidel sweep of one level reads: row i's entries left of the diagonal are
-  // [offset[i], lo_end[i]), those right of it [lo_end[i] + skip, offset[i + 1]) (skip 1 steps
-  // over a diagonal stored in between).
+  // What a Gauss-Seidel sweep of one level reads: a matrix whose row i holds the entries left of
+  // the diagonal in [offset[i], diag_pos[i]), the diagonal, and those right of it up to
+  // offset[i + 1]; and the inverse diagonal.
   struct Sweep {
-    Index n = 0, skip = 0;
-    const Index *offset = nullptr, *lo_end = nullptr, *col = nullptr;
+    Index n = 0;
+    const Index *offset = nullptr, *diag_pos = nullptr, *col = nullptr;
     const Real *val = nullptr, *inv_diag = nullptr;
   };
 
@@ -75,15 +75,11 @@ class Amg {
     CsrMatrix r;  // restriction P^T, n_{l+1} x n_l
     CsrMatrix a;  // A_{l+1} = P^T A_l P
   };
-  // Off-diagonal entries of a level's operator, each row's j < i part first (original order
-  // within each part), and the inverse diagonal: what the Gauss-Seidel sweeps read. A fine
-  // matrix already laid out lower | diagonal | upper in every row (the PPE's layout for AMG) is
-  // read in place: then only mid (the diagonal's position) and inv_diag are kept.
+  // Per level except the coarsest: the diagonal's position in each row of the matrix swept (the
+  // level's operator, or fine_sorted_) and the inverse diagonal.
   struct Split {
-    std::vector<Index> offset,
-        mid;  // row i: lower part [offset[i], mid[i]), upper to offset[i+1]
-    std::vector<Index> col;
-    std::vector<Real> val, inv_diag;
+    std::vector<Index> diag_pos;
+    std::vector<Real> inv_diag;
   };
   const CsrMatrix& op(int l) const { return l == 0 ? *fine_ : levels_[l - 1].a; }
   void cycle(int l, const std::vector<Real>& b, std::vector<Real>& x);
@@ -91,10 +87,11 @@ class Amg {
   void coarse_solve(const std::vector<Real>& b, std::vector<Real>& x) const;
 
   const CsrMatrix* fine_ = nullptr;
-  std::vector<Level> levels_;                    // levels_[0 .. nlev_ - 1] in use
-  int nlev_ = 0;                                 // coarse levels
-  std::vector<Split> split_;                     // per level except the coarsest
-  std::vector<Sweep> sweep_;                     // views of split_ (or of the fine matrix)
+  std::vector<Level> levels_;  // levels_[0 .. nlev_ - 1] in use
+  int nlev_ = 0;               // coarse levels
+  std::vector<Split> split_;   // per level except the coarsest
+  std::vector<Sweep> sweep_;   // what each level's sweeps read
+  CsrMatrix fine_sorted_;      // a fine matrix not laid out for the sweeps, reordered (else empty)
   std::vector<std::vector<Real>> xw_, bw_, tw_;  // per-level workspace
   // Dense Cholesky factor of the coarsest operator (row-major lower triangle), or empty when the
   // coarsest level is too large and is smoothed instead.
