@@ -2,6 +2,7 @@
 // column held in a box, and a gate that moves as prescribed. Default numerics throughout.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -96,6 +97,53 @@ TEST(SolidRest, ColumnInABoxStaysAtRest) {
             << sim.last().max_solid_speed << " m/s\n";
   EXPECT_LT(creep, 0.1 * l0);
   EXPECT_LT(sim.last().max_solid_speed, 1e-4);
+}
+
+// A column at rest in a box, as above but from a randomised packing (`jitter: 0.15`, mu = 0.4),
+// with the friction stage `projected`: the pressure holds steady from step to step. Measured: the
+// median of P / (rho g depth) over the particles deeper than 4 l0, sampled every 2 ms over
+// 0.5-1 s, has a standard deviation of 0.01 with `projected` and 0.63 with `corrected`, the
+// default, whose friction after the pressure correction makes the pressure ring in an uneven
+// packing (docs/solid-model.md, session 6). The bound 0.1 lies between the two.
+TEST(SolidRest, ProjectedFrictionKeepsThePressureOfAJitteredColumnSteady) {
+  const double l0 = 0.01, rho = 1000.0, g = 9.81;
+  auto c = solid_case(l0, 0.4);
+  c.numerics.friction.stage = config::FrictionStage::Projected;
+  c.domain_min = {-0.05, -0.05, 0.0};
+  c.domain_max = {0.25, 0.45, 0.0};
+  c.tanks.push_back({"tank", {0.0, 0.0, 0.0}, {0.15, 0.35, 0.0}, 1, 2});
+  config::Block soil{"soil", {0.0, 0.0, 0.0}, {0.15, 0.30, 0.0}, {}};
+  soil.jitter = 0.15;
+  c.blocks.push_back(soil);
+  Simulation<2> sim(c);
+  const auto& ps = sim.particles();
+  std::vector<double> medians;
+  for (int k = 0; k <= 250; ++k) {
+    verify::run_to(sim, 0.5 + 0.002 * k);
+    // Depth below the top of the particle's column (bins of 2 l0).
+    std::vector<double> top(16, -1.0);
+    auto bin = [&](Index i) {
+      return std::clamp(static_cast<int>(std::floor(ps.x[i][0] / (2 * l0))), 0, 15);
+    };
+    for (Index i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == config::Kind::Solid) top[bin(i)] = std::max(top[bin(i)], ps.x[i][1]);
+    std::vector<double> ratio;
+    for (Index i = 0; i < ps.size(); ++i) {
+      if (ps.kind[i] != config::Kind::Solid) continue;
+      const double depth = top[bin(i)] - ps.x[i][1];
+      if (depth > 4 * l0) ratio.push_back(ps.p[i] / (rho * g * depth));
+    }
+    ASSERT_FALSE(ratio.empty());
+    std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
+    medians.push_back(ratio[ratio.size() / 2]);
+  }
+  double mean = 0.0, var = 0.0;
+  for (double m : medians) mean += m / medians.size();
+  for (double m : medians) var += (m - mean) * (m - mean) / medians.size();
+  std::cout << "P / (rho g depth) median over 0.5-1 s: mean " << mean << ", sd " << std::sqrt(var)
+            << "; max solid speed at 1 s " << sim.last().max_solid_speed << " m/s\n";
+  EXPECT_LT(std::sqrt(var), 0.1);
+  EXPECT_EQ(sim.lost_total(), 0);
 }
 
 // A wedge (staircase of lattice columns, 0.20 m high against the left wall, l0 = 10 mm, 20

@@ -97,6 +97,8 @@ const char* to_string(FrictionStage v) {
       return "predicted-with-pressure";
     case FrictionStage::Corrected:
       return "corrected";
+    case FrictionStage::Projected:
+      return "projected";
   }
   return "?";
 }

@@ -83,7 +83,15 @@ enum class OnTrouble { Stop, Warn };  // what a run does when a limit is passed
 enum class Strip { Sharp, Hat };  // overburden strip: |dx| < a l0, or a hat of half-width l0
 // Which velocity the friction sees: u*; u* less this step's gravity increment; u* plus the last
 // step's pressure acceleration (the normal support the pressure is about to give); or u^{n+1}.
-enum class FrictionStage { Predicted, PredictedWithoutGravity, PredictedWithPressure, Corrected };
+// Projected: as corrected, then the pressure solved again for u* plus the friction, so that
+// u^{n+1} keeps the divergence the pressure asks for (the friction's share of it projected out).
+enum class FrictionStage {
+  Predicted,
+  PredictedWithoutGravity,
+  PredictedWithPressure,
+  Corrected,
+  Projected
+};
 // Normal load of a pair from the overburden: the paper's average of the two particles' p_h
 // (eq. 8), or the load the pair's upper particle carries (its p_h plus its own weight).
 enum class PairLoad { Average, Upper, Isotropic, Pressure };
@@ -95,7 +103,7 @@ struct Friction {
   Strip strip = Strip::Hat;
   double strip_half_width = 0.65;  // -, a (times l0) of the sharp strip (paper: 0.65)
   bool inertia = true;             // include the relative-inertia load of eq. 6
-  FrictionStage stage = FrictionStage::Corrected;  // on u*, on u* less gravity, or on u^{n+1}
+  FrictionStage stage = FrictionStage::Corrected;  // which velocity the friction acts on
   int iterations = 20;                             // projected Gauss-Seidel sweeps per step
   PairLoad pair_load = PairLoad::Isotropic;
   double contact_distance = 1.5;  // -, times l0: pairs closer than this carry weight (contacts)

@@ -77,7 +77,8 @@ template <>
 struct Words<config::FrictionStage> {
   static constexpr std::array values{
       config::FrictionStage::Predicted, config::FrictionStage::PredictedWithoutGravity,
-      config::FrictionStage::PredictedWithPressure, config::FrictionStage::Corrected};
+      config::FrictionStage::PredictedWithPressure, config::FrictionStage::Corrected,
+      config::FrictionStage::Projected};
 };
 
 template <>

@@ -123,6 +123,7 @@ void ConjugateGradient::prepare(const CsrMatrix& a, config::Preconditioner p) {
   p = config::resolve_preconditioner(p, a.n, 2);  // auto: by the matrix size, as solve() does
   if (p == config::Preconditioner::IncompleteCholesky) factor_ic0(a);
   if (p == config::Preconditioner::Amg) amg_.setup(a);
+  ready_ = true;
 }
 
 SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>& b,
@@ -137,13 +138,14 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
   q_.resize(sz);
   const Real bnorm = std::sqrt(dot(b, b));
   if (n == 0 || bnorm == 0.0) {
+    if (!opt.prepared) ready_ = false;  // (no preconditioner was built for this matrix)
     std::fill(x.begin(), x.end(), 0.0);
     rep.converged = true;
     return rep;
   }
   // Auto without the particle kinds (a direct caller): by the matrix size, 2D threshold.
   const auto pc = config::resolve_preconditioner(opt.preconditioner, a.n, 2);
-  prepare(a, pc);
+  if (!opt.prepared || !ready_) prepare(a, pc);
   a.multiply(x, q_);
   par::for_each(n, [&](Index i) { r_[i] = b[i] - q_[i]; });
   Real rnorm = std::sqrt(dot(r_, r_));

@@ -21,6 +21,9 @@ struct SolverOptions {
   Real tolerance = 1e-8;
   int max_iterations = 2000;
   config::Preconditioner preconditioner = config::Preconditioner::Jacobi;
+  // The preconditioner of the last solve() or prepare() was built for this matrix: use it as it
+  // is (a second right-hand side).
+  bool prepared = false;
 };
 
 // The rows of A x = b with the largest |b_i - (A x)_i|, largest first, at most `count` of them,
@@ -53,6 +56,7 @@ class ConjugateGradient {
   std::vector<Real> l_val_, l_diag_;
   std::vector<Index> pos_;  // factorisation scratch
   Amg amg_;
+  bool ready_ = false;  // prepare() has run since the last solve() that returned early
 };
 
 }  // namespace talus::pressure

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "talus/core/parallel.hpp"
 
@@ -12,6 +13,20 @@ using config::Kind;
 namespace {
 inline bool moving(Kind k) {
   return k == Kind::Fluid || k == Kind::Solid;
+}
+
+// The divergence of u at particle i as the mixed source counts it (wall rows: the flux of the
+// moving neighbours, twice; numerics.wall_row_flux).
+template <int D>
+Real source_divergence(const PpeInput<D>& in, const std::vector<Vec<D>>& u, Index i) {
+  const bool wall_row = in.kind[i] == Kind::Wall;
+  auto factor = [&](Index j) -> Real {
+    if (!in.num.wall_row_flux) return 1.0;
+    const bool jm = moving(in.kind[j]);
+    if (wall_row) return jm ? 2.0 : 0.0;
+    return jm ? 1.0 : 0.0;
+  };
+  return ops::divergence(in.s, u, i, factor);
 }
 }  // namespace
 
@@ -126,15 +141,7 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
 
     Real rhs;  // right-hand side of the original (unflipped) equation
     if (mixed) {
-      const bool wall_row = in.kind[i] == Kind::Wall;
-      auto factor = [&](Index j) -> Real {
-        if (!num.wall_row_flux) return 1.0;
-        const bool jm = moving(in.kind[j]);
-        if (wall_row) return jm ? 2.0 : 0.0;
-        return jm ? 1.0 : 0.0;
-      };
-      const Real div = ops::divergence(s, in.u_star, i, factor);
-      rhs = div / dt - num.gamma / dt2 * (n_src[i] - s.n0) / s.n0;
+      rhs = source_divergence(in, in.u_star, i) / dt - num.gamma / dt2 * (n_src[i] - s.n0) / s.n0;
     } else {
       rhs = -(in.n_star[i] - s.n0) / (s.n0 * dt2);
     }
@@ -145,8 +152,33 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
   PpeReport rep;
   rep.unknowns = m;
   rep.preconditioner = pc;
+  pc_ = pc;
   rep.solve = cg_.solve(
       a_, b_, xk_, SolverOptions{num.ppe_tolerance, num.ppe_max_iterations, rep.preconditioner});
+  std::fill(p.begin(), p.end(), 0.0);
+  par::for_each(m, [&](Index r) { p[particle_of_[r]] = std::max<Real>(0.0, xk_[r]); });
+  return rep;
+}
+
+template <int D>
+PpeReport PressureSolver<D>::resolve(const PpeInput<D>& in, const std::vector<Vec<D>>& du,
+                                     std::vector<Real>& p) {
+  const auto& num = in.num;
+  const Index m = a_.n;
+  PpeReport rep;
+  rep.unknowns = m;
+  rep.preconditioner = pc_;
+  if (num.source != config::SourceTerm::Mixed) {  // no velocity in the source: p stands
+    rep.solve.converged = true;
+    return rep;
+  }
+  if (du.size() != in.kind.size() || b_.size() != static_cast<size_t>(m))
+    throw std::logic_error("PressureSolver::resolve: no matching solve() before");
+  // b = -rhs: the source's divergence term grows by div(du)/dt.
+  par::for_each(m, [&](Index r) { b_[r] -= source_divergence(in, du, particle_of_[r]) / in.dt; });
+  SolverOptions opt{num.ppe_tolerance, num.ppe_max_iterations, pc_};
+  opt.prepared = true;
+  rep.solve = cg_.solve(a_, b_, xk_, opt);
   std::fill(p.begin(), p.end(), 0.0);
   par::for_each(m, [&](Index r) { p[particle_of_[r]] = std::max<Real>(0.0, xk_[r]); });
   return rep;

@@ -69,6 +69,12 @@ class PressureSolver {
   // pressure is clamped to 0; Dirichlet and dummy particles get 0.
   PpeReport solve(const PpeInput<D>& in, std::vector<Real>& p);
 
+  // After solve() with the same input but for the velocity: the solve again for the predicted
+  // velocity plus du (only the divergence part of the source changes, by div(du)/dt), from the
+  // last solution, with the same matrix and preconditioner. p: P^{n+1} of the new right-hand side
+  // on exit (clamped as by solve()). in.u_star is not read; du is.
+  PpeReport resolve(const PpeInput<D>& in, const std::vector<Vec<D>>& du, std::vector<Real>& p);
+
   // After solve(): the particles whose rows of the system have the largest residual |b - A x|
   // at the solver's last iterate (before the clamp to P >= 0), largest first, at most `count`,
   // each with its residual relative to |b| (their squares sum to at most the solve's residual
@@ -85,6 +91,7 @@ class PressureSolver {
   std::vector<Real> b_, xk_;
   std::vector<Index> unknown_of_, particle_of_;
   std::vector<Index> lower_;  // entries left of the diagonal in each row (AMG layout only)
+  config::Preconditioner pc_ = config::Preconditioner::Jacobi;  // of the last solve()
   ConjugateGradient cg_;
 };
 

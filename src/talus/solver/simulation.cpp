@@ -174,89 +174,16 @@ void Simulation<D>::apply_friction(StepReport& rep, Real dt) {
 }
 
 template <int D>
-StepReport Simulation<D>::advance(Real until) {
+void Simulation<D>::solve_pressure(StepReport& rep, Real dt, const std::vector<Vec<D>>* du) {
   const auto& num = case_cfg_.numerics;
   const Index n = ps_.size();
-  Real dt = dt_;
-  // The last step ends exactly at `until`. A step that would stop short of it by less than
-  // dt_min (a sliver of a last step, below the dt_min check) is split: two halves of what is
-  // left, each no longer than dt_.
-  if (!num.dt_fixed && until > time_ && dt_ >= num.dt_min) {
-    if (time_ + dt > until)
-      dt = until - time_;
-    else if (time_ + dt < until && until - (time_ + dt) < num.dt_min)
-      dt = 0.5 * (until - time_);
-  }
-  if (dt < num.dt_min) {
-    clear_offenders();
-    std::ostringstream m;
-    m << "time step " << dt << " s fell below dt_min = " << num.dt_min << " s at step " << steps_
-      << ", t = " << time_ << " s (max speed " << last_.max_speed
-      << " m/s): the run is blowing up; try a smaller courant number or check the geometry";
-    throw NumericalError(m.str());
-  }
-  StepReport rep;
-
-  // 1. Neighbours at x^n; number density at the start of the step.
-  auto t0 = Clock::now();
-  search_.build(ps_.x, re_, nl_);
-  times_.neighbors += since(t0);
   auto s = support(nl_);
-  t0 = Clock::now();
-  n_start_.resize(static_cast<size_t>(n));
-  par::for_each(
-      n, [&](Index i) { n_start_[i] = ops::number_density(s, i, [](Index) { return true; }); });
-
-  // 2. Explicit accelerations: gravity and viscosity.
-  acc_.assign(static_cast<size_t>(n), Vec<D>::Zero());
-  models::Viscosity<D>::add(s, ps_.kind, ps_.u, nu_, case_cfg_.numerics.stabilising_viscosity,
-                            acc_);
-  // 3. Predictor u* = u + dt a, x* = x + dt u* (moving particles only; gates move with their
-  // prescribed velocity).
-  set_gate_velocities();
-  par::for_each(n, [&](Index i) {
-    if (!is_moving(ps_.kind[i])) {
-      if (!gate_of_id_.empty() && gate_of_id_[static_cast<size_t>(ps_.id[i])] >= 0)
-        ps_.x[i] += dt * ps_.u[i];
-      return;
-    }
-    ps_.u[i] += dt * (acc_[i] + gravity_);
-    ps_.x[i] += dt * ps_.u[i];
-  });
-  times_.explicit_forces += since(t0);
-
-  check_finite("the predictor (gravity and viscosity)");
-
-  // Neighbours at x*.
-  t0 = Clock::now();
-  search_.build(ps_.x, re_, nl_);
-  times_.neighbors += since(t0);  // s refers to nl_ and x, now at x*
-
-  // 4. Collisions.
-  t0 = Clock::now();
-  rep.collisions = models::Collision<D>::apply(
-      nl_, ps_.kind, rho_, case_cfg_.l0,
-      models::CollisionParams{num.collision_distance, num.restitution}, dt, ps_.x, ps_.u);
-  times_.collision += since(t0);
-
-  // Friction of solid particles (method 7), on u* before the pressure solve.
-  const bool friction_after = num.friction.stage == config::FrictionStage::Corrected;
-  if (has_solids_ && !friction_after) apply_friction(rep, dt);
-
-  // 5. Number density at x*, free surface.
-  t0 = Clock::now();
-  par::for_each(n,
-                [&](Index i) { ps_.n[i] = ops::number_density(s, i, [](Index) { return true; }); });
-  pressure::detect_free_surface<D>(s, ps_.kind, ps_.n, derived_.ref.n0, derived_.ref.count, num,
-                                   up_, case_cfg_.l0, ps_.surface);
-  times_.density_surface += since(t0);
-
   // 6. Pressure Poisson equation.
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   const pressure::PpeInput<D> in{s, ps_.kind, ps_.u, rho_, ps_.n, n_start_, ps_.surface, num, dt};
-  const auto prep = ppe_.solve(in, ps_.p);
+  const auto prep = du ? ppe_.resolve(in, *du, ps_.p) : ppe_.solve(in, ps_.p);
   times_.ppe_assemble_solve += since(t0);
-  rep.ppe_iterations = prep.solve.iterations;
+  rep.ppe_iterations += prep.solve.iterations;  // both solves of a `projected` step
   rep.ppe_residual = prep.solve.residual;
   rep.ppe_unknowns = prep.unknowns;
   rep.preconditioner = prep.preconditioner;
@@ -312,6 +239,95 @@ StepReport Simulation<D>::advance(Real until) {
     const Real pref = ps_.p[i] - num.pmin_weight * (ps_.p[i] - pmin);
     acc_[i] = -ops::gradient(s, ps_.p, pref, i, corrected, uses_pressure) / rho_[i];
   });
+  times_.corrector += since(t0);
+}
+
+template <int D>
+StepReport Simulation<D>::advance(Real until) {
+  const auto& num = case_cfg_.numerics;
+  const Index n = ps_.size();
+  Real dt = dt_;
+  // The run ends exactly at `until`: within the last 100 steps before it, what is left is cut
+  // into equal steps no longer than dt_, so the step shrinks by at most 1 % at a time instead of
+  // ending on a sliver (a sudden short step jolts a pile whose friction holds part of its
+  // weight: the PPE's density term goes as 1/dt^2). A step that reaches `until` within
+  // round-off (1e-9 dt) ends on it.
+  if (!num.dt_fixed && until > time_ && dt_ >= num.dt_min) {
+    const Real left = until - time_;
+    if (left < 100 * dt) dt = left / std::max<Real>(1, std::ceil(left / dt * (1 - 1e-9)));
+  }
+  if (dt < num.dt_min) {
+    clear_offenders();
+    std::ostringstream m;
+    m << "time step " << dt << " s fell below dt_min = " << num.dt_min << " s at step " << steps_
+      << ", t = " << time_ << " s (max speed " << last_.max_speed
+      << " m/s): the run is blowing up; try a smaller courant number or check the geometry";
+    throw NumericalError(m.str());
+  }
+  StepReport rep;
+
+  // 1. Neighbours at x^n; number density at the start of the step.
+  auto t0 = Clock::now();
+  search_.build(ps_.x, re_, nl_);
+  times_.neighbors += since(t0);
+  auto s = support(nl_);
+  t0 = Clock::now();
+  n_start_.resize(static_cast<size_t>(n));
+  par::for_each(
+      n, [&](Index i) { n_start_[i] = ops::number_density(s, i, [](Index) { return true; }); });
+
+  // 2. Explicit accelerations: gravity and viscosity.
+  acc_.assign(static_cast<size_t>(n), Vec<D>::Zero());
+  models::Viscosity<D>::add(s, ps_.kind, ps_.u, nu_, case_cfg_.numerics.stabilising_viscosity,
+                            acc_);
+  // 3. Predictor u* = u + dt a, x* = x + dt u* (moving particles only; gates move with their
+  // prescribed velocity).
+  set_gate_velocities();
+  par::for_each(n, [&](Index i) {
+    if (!is_moving(ps_.kind[i])) {
+      if (!gate_of_id_.empty() && gate_of_id_[static_cast<size_t>(ps_.id[i])] >= 0)
+        ps_.x[i] += dt * ps_.u[i];
+      return;
+    }
+    ps_.u[i] += dt * (acc_[i] + gravity_);
+    ps_.x[i] += dt * ps_.u[i];
+  });
+  times_.explicit_forces += since(t0);
+
+  check_finite("the predictor (gravity and viscosity)");
+
+  // Neighbours at x*.
+  t0 = Clock::now();
+  search_.build(ps_.x, re_, nl_);
+  times_.neighbors += since(t0);  // s refers to nl_ and x, now at x*
+
+  // 4. Collisions.
+  t0 = Clock::now();
+  rep.collisions = models::Collision<D>::apply(
+      nl_, ps_.kind, rho_, case_cfg_.l0,
+      models::CollisionParams{num.collision_distance, num.restitution}, dt, ps_.x, ps_.u);
+  times_.collision += since(t0);
+
+  // Friction of solid particles (method 7), on u* before the pressure solve.
+  const auto stage = num.friction.stage;
+  const bool friction_after =
+      stage == config::FrictionStage::Corrected || stage == config::FrictionStage::Projected;
+  if (has_solids_ && !friction_after) apply_friction(rep, dt);
+
+  // 5. Number density at x*, free surface.
+  t0 = Clock::now();
+  par::for_each(n,
+                [&](Index i) { ps_.n[i] = ops::number_density(s, i, [](Index) { return true; }); });
+  pressure::detect_free_surface<D>(s, ps_.kind, ps_.n, derived_.ref.n0, derived_.ref.count, num,
+                                   up_, case_cfg_.l0, ps_.surface);
+  times_.density_surface += since(t0);
+
+  // 6-7. Pressure and correction u^{n+1} = u* + G, G = -(dt/rho) <grad P>.
+  solve_pressure(rep, dt);
+  const bool projected = has_solids_ && stage == config::FrictionStage::Projected;
+  std::vector<Vec<D>> u_star, x_star;
+  if (projected) u_star = ps_.u, x_star = ps_.x;
+  t0 = Clock::now();
   pressure_acc_ = acc_;  // kept for the friction stage predicted-with-pressure
   par::for_each(n, [&](Index i) {
     if (!is_moving(ps_.kind[i])) return;
@@ -320,8 +336,28 @@ StepReport Simulation<D>::advance(Real until) {
     ps_.x[i] += dt * du;
   });
   times_.corrector += since(t0);
-  // ... or on u^{n+1}, after the pressure has resolved the normal motion.
+  // ... or friction on u^{n+1}, after the pressure has resolved the normal motion.
   if (has_solids_ && friction_after) apply_friction(rep, dt);
+  if (projected) {
+    // The friction's velocity change F alters the divergence the pressure had just made right
+    // (a pair impulse is tangential to its pair but not to the neighbours'): the same system
+    // solved again for u* + F gives G', and u^{n+1} = u* + F + G'. In an uneven packing the
+    // pressure no longer rings from step to step (docs/solid-model.md, session 6).
+    std::vector<Vec<D>> f(static_cast<size_t>(n));
+    par::for_each(n, [&](Index i) {
+      f[i] =
+          ps_.u[i] - u_star[i] - (is_moving(ps_.kind[i]) ? Vec<D>(dt * acc_[i]) : Vec<D>::Zero());
+    });
+    solve_pressure(rep, dt, &f);
+    t0 = Clock::now();
+    par::for_each(n, [&](Index i) {
+      if (!is_moving(ps_.kind[i])) return;
+      const Vec<D> du = f[i] + dt * acc_[i];
+      ps_.u[i] = u_star[i] + du;
+      ps_.x[i] = x_star[i] + dt * du;
+    });
+    times_.corrector += since(t0);
+  }
 
   check_finite("the pressure correction");
 

@@ -96,6 +96,9 @@ class Simulation {
  private:
   void refresh_material_arrays();
   void apply_friction(StepReport& rep, Real dt);
+  // PPE at x* from the current u (steps 6-7): P into ps_.p, -grad P / rho into acc_. With du:
+  // the last solve's system again for its velocity plus du (PressureSolver::resolve).
+  void solve_pressure(StepReport& rep, Real dt, const std::vector<Vec<D>>* du = nullptr);
   // Throws NumericalError naming the particles whose position or velocity is not finite.
   void check_finite(const char* phase);
   void clear_offenders();

@@ -130,6 +130,54 @@ TEST(ConjugateGradient, IncompleteCholeskyNeedsFewerIterationsThanJacobi) {
   EXPECT_LT(it[1] * 2, it[0]) << "Jacobi " << it[0] << ", IC(0) " << it[1];
 }
 
+// resolve(du) after solve(u) is the solve for u + du (the friction stage `projected` solves
+// twice a step this way): the same pressure as a fresh solve to within the solver tolerance,
+// with the matrix and preconditioner of the first solve, for every preconditioner. The velocity
+// field and its increment are not divergence-free, so the second pressure differs from the
+// first (by more than 10 % of its largest value): a resolve that ignored du would fail.
+TEST(PressureSolver, ResolveWithAVelocityIncrementEqualsAFreshSolve) {
+  Block<2> b(30);
+  const Index n = static_cast<Index>(b.x.size());
+  std::vector<Kind> kind(static_cast<size_t>(n), Kind::Fluid);
+  std::vector<Real> rho(static_cast<size_t>(n), 1000.0), nd(static_cast<size_t>(n), b.ref.n0);
+  std::vector<std::uint8_t> dir(static_cast<size_t>(n), 0);
+  for (Index i = 0; i < n; ++i) dir[i] = b.outer(i);
+  std::vector<Vec<2>> u(static_cast<size_t>(n)), du(static_cast<size_t>(n)), sum(u.size());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<Real> r(-1e-3, 1e-3);
+  for (Index i = 0; i < n; ++i) {
+    u[i] = Vec<2>(r(rng), -9.81e-3 * (b.x[i][0] > 0.15 ? 1.0 : 0.5));
+    du[i] = Vec<2>(2e-3 * std::sin(40 * b.x[i][1]), r(rng));
+    sum[i] = u[i] + du[i];
+  }
+  for (auto pc : {config::Preconditioner::Jacobi, config::Preconditioner::IncompleteCholesky,
+                  config::Preconditioner::Amg}) {
+    config::Numerics num;
+    num.preconditioner = pc;
+    num.ppe_tolerance = 1e-10;
+    const Real dt = 1e-3;
+    pressure::PressureSolver<2> twice, fresh;
+    std::vector<Real> p1(static_cast<size_t>(n), 0.0), p2(p1.size(), 0.0);
+    const auto first = twice.solve({b.support(), kind, u, rho, nd, nd, dir, num, dt}, p1);
+    ASSERT_TRUE(first.solve.converged);
+    std::vector<Real> p_first = p1;
+    const auto again = twice.resolve({b.support(), kind, u, rho, nd, nd, dir, num, dt}, du, p1);
+    ASSERT_TRUE(again.solve.converged);
+    ASSERT_TRUE(
+        fresh.solve({b.support(), kind, sum, rho, nd, nd, dir, num, dt}, p2).solve.converged);
+    Real err = 0, change = 0, ref = 0;
+    for (Index i = 0; i < n; ++i) {
+      err = std::max(err, std::abs(p1[i] - p2[i]));
+      change = std::max(change, std::abs(p1[i] - p_first[i]));
+      ref = std::max(ref, std::abs(p2[i]));
+    }
+    ASSERT_GT(ref, 0.0);
+    // Solver tolerance 1e-10 relative to |b| times cond(A) = O(1e3): 1e-6 relative.
+    EXPECT_LT(err / ref, 1e-6) << config::to_string(pc);
+    EXPECT_GT(change / ref, 0.1) << config::to_string(pc);
+  }
+}
+
 // The rows named for a failed pressure solve: the largest |b - A x|, largest first, ties by row,
 // a NaN row first, never more than asked for (nor than there are rows).
 TEST(ConjugateGradient, LargestResidualRowsRanksRowsByAbsoluteResidual) {
