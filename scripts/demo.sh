@@ -20,11 +20,12 @@ $py scripts/figures.py martin-moyce --runs "$out/fluid2" "$out/fluid1" --labels 
 $py scripts/figures.py deposits --runs "$out/solid1" "$out/solid2" --labels Solid1 Solid2 \
   --out "$out/deposits.png"
 # Eq. 11 of the paper, tan(theta) = mu: the quasi-static gate test over the friction coefficient,
-# to 9 s (2 s after the gate stops), two frictions at a time. The case's time step (1e-4 s, see
-# cases/repose-gate/README.md) makes this the long part of the demo, about 50 minutes on 2 cores;
-# GATE=0 leaves it out.
+# to 9 s (2 s after the gate stops), two frictions at a time. The case's time step (2.5e-4 s, see
+# cases/repose-gate/README.md) makes this the long part of the demo, about 20 minutes on 2 cores
+# (an estimate: single 5 mm runs took about 10 minutes to 11 s on shared cores); GATE=0 leaves it
+# out.
 if [ "${GATE:-1}" != 0 ]; then
-  echo "== repose-gate (mu 0.2, 0.4, 0.6, 0.8; about 50 minutes; GATE=0 skips it)"
+  echo "== repose-gate (mu 0.2, 0.4, 0.6, 0.8; about 20 minutes; GATE=0 skips it)"
   MUS="0.2 0.4 0.6 0.8" JOBS=2 END=9 scripts/repose_sweep.sh "$talus" "$out/repose-gate" \
     cases/repose-gate/case.yaml | tee "$out/repose-gate.md"
 fi

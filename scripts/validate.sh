@@ -20,8 +20,8 @@ for c in solid1 solid2; do
 done
 scripts/repose_sweep.sh "$talus" "$out/repose-sweep" > "$out/repose-sweep.md"
 # The quasi-static test (issue 5): the gate, at the paper's l0 and at half of it, two frictions
-# at a time. At the case's time step (1e-4 s) a 5 mm run takes about 25 minutes on one core and a
-# 2.5 mm run several times that: this is most of the hours of `make validate`.
+# at a time. At the case's time step (2.5e-4 s) a 5 mm run takes about 10 minutes on one core and
+# a 2.5 mm run about 50 (measured on shared cores): this is most of the hours of `make validate`.
 MUS="0.2 0.4 0.6 0.8" JOBS=2 scripts/repose_sweep.sh "$talus" "$out/gate-5mm" \
   cases/repose-gate/case.yaml > "$out/gate-5mm.md"
 MUS="0.2 0.4 0.6 0.8" JOBS=2 SPACING=0.0025 scripts/repose_sweep.sh "$talus" "$out/gate-2.5mm" \

@@ -45,11 +45,13 @@ numerics:
   # A particle thrown off the heap over the far wall must not end the run (as the paper
   # cases allow): at most 10 of the 1 800 may leave the domain.
   max_lost_particles: 10
-  # The heap's angle converges with the time step: friction applied after the pressure
-  # correction makes the pressure ring in an uneven packing, and the heap creeps by an O(dt)
-  # error. At l0 = 5 mm, mu = 0.4: tan(theta)/mu 0.53 / 0.76 / 1.09 at dt 1e-3 / 2.5e-4 / 1e-4 s
-  # (docs/solid-model.md, "Session 5"). 1e-4 s is 10 x the steps of the default cap. At
-  # l0 = 2.5 mm it is not small enough (0.52 at 1e-4 s): the step needed shrinks with l0.
-  dt_max: 1.0e-4                   # s
+  # Friction stage `projected`: friction after the pressure correction, then the pressure solved
+  # again for the friction's velocity change. With the default `corrected` the friction alters
+  # the divergence the pressure had made right, the pressure rings in an uneven packing and the
+  # heap creeps down by an O(dt) error (tan(theta)/mu 0.54 at l0 = 5 mm, mu = 0.4, dt 1e-3 s;
+  # 1.09 only at 1e-4 s, 0.52 at l0 = 2.5 mm). With `projected`, mu = 0.4: 0.76 / 0.78-0.83 at
+  # dt 1e-3 / 2.5e-4 s at 5 mm, 0.66 / 0.76 at 2.5 mm, for twice the pressure iterations a step
+  # (docs/solid-model.md, "Session 6").
+  dt_max: 2.5e-4                   # s
   friction:
-    stage: corrected
+    stage: projected
