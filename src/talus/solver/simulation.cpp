@@ -252,9 +252,14 @@ StepReport Simulation<D>::advance(Real until) {
   // ending on a sliver (a sudden short step jolts a pile whose friction holds part of its
   // weight: the PPE's density term goes as 1/dt^2). A step that reaches `until` within
   // round-off (1e-9 dt) ends on it.
+  bool reaches_until = false;
   if (!num.dt_fixed && until > time_ && dt_ >= num.dt_min) {
     const Real left = until - time_;
-    if (left < 100 * dt) dt = left / std::max<Real>(1, std::ceil(left / dt * (1 - 1e-9)));
+    if (left < 100 * dt) {
+      const Real k = std::max<Real>(1, std::ceil(left / dt * (1 - 1e-9)));
+      dt = left / k;
+      reaches_until = k == 1;
+    }
   }
   if (dt < num.dt_min) {
     clear_offenders();
@@ -343,12 +348,15 @@ StepReport Simulation<D>::advance(Real until) {
     // (a pair impulse is tangential to its pair but not to the neighbours'): the same system
     // solved again for u* + F gives G', and u^{n+1} = u* + F + G'. In an uneven packing the
     // pressure no longer rings from step to step (docs/solid-model.md, session 6).
-    std::vector<Vec<D>> f(static_cast<size_t>(n));
+    // The second solve at x*, where the neighbour list's weights were taken, as the first.
+    std::vector<Vec<D>> f(static_cast<size_t>(n), Vec<D>::Zero());
     par::for_each(n, [&](Index i) {
-      f[i] =
-          ps_.u[i] - u_star[i] - (is_moving(ps_.kind[i]) ? Vec<D>(dt * acc_[i]) : Vec<D>::Zero());
+      if (ps_.kind[i] == Kind::Solid) f[i] = ps_.u[i] - u_star[i] - dt * acc_[i];
+      ps_.x[i] = x_star[i];
     });
+    const Real first_residual = rep.ppe_residual;
     solve_pressure(rep, dt, &f);
+    rep.ppe_residual = std::max(rep.ppe_residual, first_residual);
     t0 = Clock::now();
     par::for_each(n, [&](Index i) {
       if (!is_moving(ps_.kind[i])) return;
@@ -363,7 +371,7 @@ StepReport Simulation<D>::advance(Real until) {
 
   // Diagnostics, lost particles, next dt.
   t0 = Clock::now();
-  time_ += dt;
+  time_ = reaches_until ? until : time_ + dt;  // (equal steps add up to until only to round-off)
   ++steps_;
   const Real vmax = std::sqrt(par::max(n, [&](Index i) -> Real {
     if (!is_moving(ps_.kind[i])) return 0.0;

@@ -134,11 +134,15 @@ TEST(ConjugateGradient, IncompleteCholeskyNeedsFewerIterationsThanJacobi) {
 // twice a step this way): the same pressure as a fresh solve to within the solver tolerance,
 // with the matrix and preconditioner of the first solve, for every preconditioner. The velocity
 // field and its increment are not divergence-free, so the second pressure differs from the
-// first (by more than 10 % of its largest value): a resolve that ignored du would fail.
+// first (by more than 10 % of its largest value): a resolve that ignored du would fail. Two
+// columns of wall particles (their rows count the moving neighbours' flux twice) and a nonzero
+// P^n (the alpha P^n term, which resolve must keep from the first solve) are part of the system.
 TEST(PressureSolver, ResolveWithAVelocityIncrementEqualsAFreshSolve) {
   Block<2> b(30);
   const Index n = static_cast<Index>(b.x.size());
   std::vector<Kind> kind(static_cast<size_t>(n), Kind::Fluid);
+  for (Index i = 0; i < n; ++i)
+    if (b.x[i][0] < 2.5 * b.l0) kind[i] = Kind::Wall;
   std::vector<Real> rho(static_cast<size_t>(n), 1000.0), nd(static_cast<size_t>(n), b.ref.n0);
   std::vector<std::uint8_t> dir(static_cast<size_t>(n), 0);
   for (Index i = 0; i < n; ++i) dir[i] = b.outer(i);
@@ -147,7 +151,7 @@ TEST(PressureSolver, ResolveWithAVelocityIncrementEqualsAFreshSolve) {
   std::uniform_real_distribution<Real> r(-1e-3, 1e-3);
   for (Index i = 0; i < n; ++i) {
     u[i] = Vec<2>(r(rng), -9.81e-3 * (b.x[i][0] > 0.15 ? 1.0 : 0.5));
-    du[i] = Vec<2>(2e-3 * std::sin(40 * b.x[i][1]), r(rng));
+    du[i] = Vec<2>(2e-3 * std::sin(40 * b.x[i][0]), r(rng));  // a divergence of O(0.1 /s)
     sum[i] = u[i] + du[i];
   }
   for (auto pc : {config::Preconditioner::Jacobi, config::Preconditioner::IncompleteCholesky,
@@ -157,7 +161,9 @@ TEST(PressureSolver, ResolveWithAVelocityIncrementEqualsAFreshSolve) {
     num.ppe_tolerance = 1e-10;
     const Real dt = 1e-3;
     pressure::PressureSolver<2> twice, fresh;
-    std::vector<Real> p1(static_cast<size_t>(n), 0.0), p2(p1.size(), 0.0);
+    num.alpha = 1e-8;  // 1/Pa: large enough for the alpha P^n term to matter here
+    std::vector<Real> p1(static_cast<size_t>(n)), p2(p1.size());
+    for (Index i = 0; i < n; ++i) p1[i] = p2[i] = dir[i] ? 0.0 : 500.0 + 2e4 * b.x[i][0];
     const auto first = twice.solve({b.support(), kind, u, rho, nd, nd, dir, num, dt}, p1);
     ASSERT_TRUE(first.solve.converged);
     std::vector<Real> p_first = p1;
