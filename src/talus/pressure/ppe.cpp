@@ -155,9 +155,14 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
   pc_ = pc;
   rep.solve = cg_.solve(
       a_, b_, xk_, SolverOptions{num.ppe_tolerance, num.ppe_max_iterations, rep.preconditioner});
-  std::fill(p.begin(), p.end(), 0.0);
-  par::for_each(m, [&](Index r) { p[particle_of_[r]] = std::max<Real>(0.0, xk_[r]); });
+  write_pressure(p);
   return rep;
+}
+
+template <int D>
+void PressureSolver<D>::write_pressure(std::vector<Real>& p) const {
+  std::fill(p.begin(), p.end(), 0.0);
+  par::for_each(a_.n, [&](Index r) { p[particle_of_[r]] = std::max<Real>(0.0, xk_[r]); });
 }
 
 template <int D>
@@ -179,8 +184,7 @@ PpeReport PressureSolver<D>::resolve(const PpeInput<D>& in, const std::vector<Ve
   SolverOptions opt{num.ppe_tolerance, num.ppe_max_iterations, pc_};
   opt.prepared = true;
   rep.solve = cg_.solve(a_, b_, xk_, opt);
-  std::fill(p.begin(), p.end(), 0.0);
-  par::for_each(m, [&](Index r) { p[particle_of_[r]] = std::max<Real>(0.0, xk_[r]); });
+  write_pressure(p);
   return rep;
 }
 

@@ -87,6 +87,8 @@ class PressureSolver {
   const std::vector<Index>& unknown_particles() const { return particle_of_; }
 
  private:
+  // p from the last iterate: the unknowns' values clamped to P >= 0, every other particle 0.
+  void write_pressure(std::vector<Real>& p) const;
   CsrMatrix a_;
   std::vector<Real> b_, xk_;
   std::vector<Index> unknown_of_, particle_of_;
