@@ -40,7 +40,7 @@ steprow() {
     local d="$out/$label-$threads-$r"
     mkdir -p "$d"
     OMP_NUM_THREADS=$threads /usr/bin/time -f "%M" -o "$out/$label-$threads-$r.rss" \
-      "$talus" run "$case" --out "$d" --force -q --output-interval 1e9 "$@"
+      "$talus" run "$case" --out "$d" --force -q --end-time 1e9 --output-interval 1e9 "$@"
     files+=("$d/run.json")
   done
   $py - "$label" "$threads" "${files[@]}" <<'PY'

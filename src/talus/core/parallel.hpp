@@ -45,6 +45,53 @@ void for_each(Index n, F&& body) {
   for (Index i = 0; i < n; ++i) body(i);
 }
 
+// The number of blocks `blocks` cuts [0, n) into: one below the parallel threshold.
+inline int block_count(Index n) {
+  return n >= kParallelMin ? max_threads() : 1;
+}
+
+// The contiguous block [b, e) of [0, n) that block t of nt covers (the static partition of
+// reduce, and of blocks below).
+inline void block_range(Index n, int t, int nt, Index& b, Index& e) {
+  const Index chunk = (n + nt - 1) / nt;
+  b = std::min<Index>(n, chunk * t);
+  e = std::min<Index>(n, b + chunk);
+}
+
+// Waits for every thread of the enclosing `blocks` region (a no-op with a single block).
+inline void barrier() {
+#pragma omp barrier
+}
+
+// body(t, b, e) once for each of the block_count(n) contiguous blocks [b, e) of [0, n), block t
+// on thread t; a single block runs on the calling thread without the OpenMP runtime. For loops
+// whose rows depend on each other within a block (Gauss-Seidel sweeps): the result then depends
+// on the thread count, and is the serial one on one thread. body may call barrier() between
+// phases that read each other's blocks. With nt: that many blocks (at most the thread count), for
+// loops whose rows are too few for the threshold but heavy.
+template <class F>
+void blocks(Index n, F&& body, int nt) {
+  if (nt <= 1) {
+    body(0, Index{0}, n);
+    return;
+  }
+#pragma omp parallel num_threads(nt)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num(), nth = omp_get_num_threads();
+#else
+    const int t = 0, nth = 1;
+#endif
+    Index b = 0, e = 0;
+    block_range(n, t, nth, b, e);
+    body(t, b, e);
+  }
+}
+template <class F>
+void blocks(Index n, F&& body) {
+  blocks(n, body, block_count(n));
+}
+
 // Deterministic reduction: each thread reduces a contiguous static block, blocks are combined in
 // order. combine(a, b) must be associative.
 template <class T, class F, class C>

@@ -81,15 +81,69 @@ Index aggregate(const CsrMatrix& a, const std::vector<std::uint8_t>& strong,
   return nc;
 }
 
+// Builds the rows of c (n rows, column indices below cols) in nt contiguous blocks, one per
+// thread: rows(r0, r1, marker, col, val, offset) appends rows [r0, r1) to col / val and writes
+// the end of each into offset[i + 1] relative to col's start, with a marker of `cols` entries
+// set to -1. Block 0 is built in c itself, block t > 0 in ws.col[t] / ws.val[t] and appended, so
+// c is the same for any nt when each row is.
+template <class Rows>
+void build_blocks(Index n, Index cols, int nt, MultiplyScratch& ws, CsrMatrix& c, Rows&& rows) {
+  c.n = n;
+  c.offset.assign(static_cast<size_t>(n) + 1, 0);
+  c.col.clear();
+  c.val.clear();
+  c.diag.clear();
+  nt = std::max(1, nt);
+  ws.marker.resize(static_cast<size_t>(nt));
+  ws.col.resize(static_cast<size_t>(nt));
+  ws.val.resize(static_cast<size_t>(nt));
+  par::blocks(
+      n,
+      [&](int t, Index r0, Index r1) {
+        auto& marker = ws.marker[static_cast<size_t>(t)];
+        marker.assign(static_cast<size_t>(cols), -1);
+        auto& col = t == 0 ? c.col : ws.col[static_cast<size_t>(t)];
+        auto& val = t == 0 ? c.val : ws.val[static_cast<size_t>(t)];
+        col.clear();
+        val.clear();
+        rows(r0, r1, marker, col, val, c.offset);
+      },
+      nt);
+  if (nt == 1) return;
+  size_t total = c.col.size();  // append blocks 1.. to block 0, shifting their row ends
+  for (int t = 1; t < nt; ++t) total += ws.col[static_cast<size_t>(t)].size();
+  c.col.reserve(total);
+  c.val.reserve(total);
+  for (int t = 1; t < nt; ++t) {
+    Index r0 = 0, r1 = 0;
+    par::block_range(n, t, nt, r0, r1);
+    const auto base = static_cast<Index>(c.col.size());
+    for (Index i = r0; i < r1; ++i) c.offset[i + 1] += base;
+    auto& col = ws.col[static_cast<size_t>(t)];
+    auto& val = ws.val[static_cast<size_t>(t)];
+    c.col.insert(c.col.end(), col.begin(), col.end());
+    c.val.insert(c.val.end(), val.begin(), val.end());
+    col = {};
+    val = {};
+  }
+}
+
+// The number of blocks for building rows from `work` entries of input (a threshold on the work:
+// the rows of R (A P) are few but heavy).
+int blocks_for(Index rows, size_t work) {
+  return static_cast<int>(
+      std::min<Index>(std::max<Index>(rows, 1), par::block_count(static_cast<Index>(work / 8))));
+}
+
 // P = (I - omega D_F^-1 A_F) P_tent with A_F the matrix with weak entries lumped onto the
 // diagonal (the filtered diagonal dfilt keeps the row sums of A).
 void smoothed_prolongator(const CsrMatrix& a, const std::vector<std::uint8_t>& strong,
                           const std::vector<Index>& agg, Index nc, std::vector<Real>& dfilt,
-                          std::vector<Index>& marker, CsrMatrix& p) {
+                          MultiplyScratch& ws, CsrMatrix& p) {
   const Index n = a.n;
   dfilt.resize(static_cast<size_t>(n));
-  Real rho = 0.0;  // Gershgorin bound of the spectral radius of D_F^-1 A_F
-  for (Index i = 0; i < n; ++i) {
+  // Gershgorin bound of the spectral radius of D_F^-1 A_F (a maximum: the same for any threads).
+  const Real rho = par::max(n, [&](Index i) -> Real {
     Real d = a.diag[i], off = 0.0;
     for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
       if (a.col[k] == i) continue;
@@ -100,35 +154,33 @@ void smoothed_prolongator(const CsrMatrix& a, const std::vector<std::uint8_t>& s
     }
     if (d <= 0.0) d = a.diag[i];  // lumping must not destroy the diagonal
     dfilt[i] = d;
-    rho = std::max(rho, (d + off) / d);
-  }
+    return (d + off) / d;
+  });
   const Real omega = 4.0 / (3.0 * rho);
 
-  p.n = n;
-  p.offset.assign(static_cast<size_t>(n) + 1, 0);
-  p.col.clear();
-  p.val.clear();
-  p.diag.clear();
-  marker.assign(static_cast<size_t>(nc), -1);
-  for (Index i = 0; i < n; ++i) {
-    const Index start = static_cast<Index>(p.col.size());
-    auto add = [&](Index c, Real v) {
-      if (marker[c] < start) {
-        marker[c] = static_cast<Index>(p.col.size());
-        p.col.push_back(c);
-        p.val.push_back(v);
-      } else {
-        p.val[marker[c]] += v;
-      }
-    };
-    const Real s = omega / dfilt[i];
-    if (agg[i] >= 0) add(agg[i], 1.0 - s * dfilt[i]);
-    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
-      const Index j = a.col[k];
-      if (j != i && strong[k] && agg[j] >= 0) add(agg[j], -s * a.val[k]);
-    }
-    p.offset[i + 1] = static_cast<Index>(p.col.size());
-  }
+  build_blocks(n, nc, blocks_for(n, a.col.size()), ws, p,
+               [&](Index r0, Index r1, std::vector<Index>& marker, std::vector<Index>& col,
+                   std::vector<Real>& val, std::vector<Index>& offset) {
+                 for (Index i = r0; i < r1; ++i) {
+                   const Index start = static_cast<Index>(col.size());
+                   auto add = [&](Index c, Real v) {
+                     if (marker[c] < start) {
+                       marker[c] = static_cast<Index>(col.size());
+                       col.push_back(c);
+                       val.push_back(v);
+                     } else {
+                       val[marker[c]] += v;
+                     }
+                   };
+                   const Real s = omega / dfilt[i];
+                   if (agg[i] >= 0) add(agg[i], 1.0 - s * dfilt[i]);
+                   for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
+                     const Index j = a.col[k];
+                     if (j != i && strong[k] && agg[j] >= 0) add(agg[j], -s * a.val[k]);
+                   }
+                   offset[i + 1] = static_cast<Index>(col.size());
+                 }
+               });
 }
 
 // t = m^T, m having `cols` columns; rows of t list their columns in ascending order.
@@ -149,32 +201,40 @@ void transpose(const CsrMatrix& m, Index cols, CsrMatrix& t) {
     }
 }
 
-// c = a b (a: a.n x inner, b: inner x cols), with the diagonal kept apart when `square`.
-void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, std::vector<Index>& marker,
-              CsrMatrix& c, bool square) {
-  c.n = a.n;
-  c.offset.assign(static_cast<size_t>(a.n) + 1, 0);
-  c.col.clear();
-  c.val.clear();
-  marker.assign(static_cast<size_t>(cols), -1);
-  for (Index i = 0; i < a.n; ++i) {
-    const Index start = static_cast<Index>(c.col.size());
+// Rows [r0, r1) of c = a b into col / val (appended), the end of each row into offset[i + 1]
+// (relative to what col held before). marker has `cols` entries, all below col's size on entry.
+void multiply_rows(const CsrMatrix& a, const CsrMatrix& b, Index r0, Index r1,
+                   std::vector<Index>& marker, std::vector<Index>& col, std::vector<Real>& val,
+                   std::vector<Index>& offset) {
+  for (Index i = r0; i < r1; ++i) {
+    const Index start = static_cast<Index>(col.size());
     for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
       const Index j = a.col[k];
       const Real v = a.val[k];
       for (Index q = b.offset[j]; q < b.offset[j + 1]; ++q) {
         const Index cc = b.col[q];
         if (marker[cc] < start) {
-          marker[cc] = static_cast<Index>(c.col.size());
-          c.col.push_back(cc);
-          c.val.push_back(v * b.val[q]);
+          marker[cc] = static_cast<Index>(col.size());
+          col.push_back(cc);
+          val.push_back(v * b.val[q]);
         } else {
-          c.val[marker[cc]] += v * b.val[q];
+          val[marker[cc]] += v * b.val[q];
         }
       }
     }
-    c.offset[i + 1] = static_cast<Index>(c.col.size());
+    offset[i + 1] = static_cast<Index>(col.size());
   }
+}
+
+// c = a b (a: a.n x inner, b: inner x cols), with the diagonal kept apart when `square`. Each
+// row is summed in the same order for any thread count (bit for bit).
+void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, MultiplyScratch& ws, CsrMatrix& c,
+              bool square) {
+  build_blocks(a.n, cols, blocks_for(a.n, a.col.size()), ws, c,
+               [&](Index r0, Index r1, std::vector<Index>& marker, std::vector<Index>& col,
+                   std::vector<Real>& val, std::vector<Index>& offset) {
+                 multiply_rows(a, b, r0, r1, marker, col, val, offset);
+               });
   c.diag.clear();
   if (!square) return;
   c.diag.assign(static_cast<size_t>(c.n), 0.0);
@@ -185,29 +245,61 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, std::vector<In
 
 // Forward Gauss-Seidel from x = 0, x = (D + L)^-1 b, and the residual it leaves,
 // t = b - A x = -U x (exact in exact arithmetic: (D + L) x = b): one pass over the matrix for
-// what would otherwise be a sweep and a product.
+// what would otherwise be a sweep and a product. Above the parallel threshold each thread sweeps
+// its own block of rows and takes x = 0 outside it (hybrid Gauss-Seidel: Jacobi between the
+// blocks), so L is the part of the lower triangle within the blocks and the residual also
+// subtracts the lower entries outside them. On one thread this is the serial sweep.
 void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x,
                std::vector<Real>& t) {
-  for (Index i = 0; i < s.n; ++i) {
-    Real v = b[i];
-    for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * x[s.col[k]];
-    x[i] = v * s.inv_diag[i];
-  }
-  par::for_each(s.n, [&](Index i) {
-    Real v = 0.0;
-    for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
-    t[i] = v;
+  par::blocks(s.n, [&](int, Index b0, Index b1) {
+    for (Index i = b0; i < b1; ++i) {
+      Real v = b[i];
+      for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
+        const Index j = s.col[k];
+        if (j >= b0) v -= s.val[k] * x[j];
+      }
+      x[i] = v * s.inv_diag[i];
+    }
+    par::barrier();
+    for (Index i = b0; i < b1; ++i) {
+      Real v = 0.0;
+      for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
+        const Index j = s.col[k];
+        if (j < b0) v -= s.val[k] * x[j];
+      }
+      for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
+      t[i] = v;
+    }
   });
 }
 
-// Backward Gauss-Seidel sweep on x (the adjoint of the forward sweep).
-void postsmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x) {
-  for (Index i = s.n - 1; i >= 0; --i) {
-    Real v = b[i];
-    for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * x[s.col[k]];
-    for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
-    x[i] = v * s.inv_diag[i];
+// Backward Gauss-Seidel sweep on x (the adjoint of the forward sweep): hybrid as presmooth, each
+// block reading the values outside it from before the sweep (x_old, scratch of size n). The
+// lower entries of a backward sweep read values not yet updated, so they read x_old throughout.
+void postsmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x,
+                std::vector<Real>& x_old) {
+  if (par::block_count(s.n) == 1) {
+    for (Index i = s.n - 1; i >= 0; --i) {
+      Real v = b[i];
+      for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * x[s.col[k]];
+      for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
+      x[i] = v * s.inv_diag[i];
+    }
+    return;
   }
+  par::blocks(s.n, [&](int, Index b0, Index b1) {
+    std::copy(x.begin() + b0, x.begin() + b1, x_old.begin() + b0);
+    par::barrier();
+    for (Index i = b1 - 1; i >= b0; --i) {
+      Real v = b[i];
+      for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * x_old[s.col[k]];
+      for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) {
+        const Index j = s.col[k];
+        v -= s.val[k] * (j < b1 ? x[j] : x_old[j]);
+      }
+      x[i] = v * s.inv_diag[i];
+    }
+  });
 }
 
 // Reorders every row of c, in place, to its entries left of the diagonal, the diagonal, the
@@ -292,10 +384,10 @@ void Amg::setup(const CsrMatrix& a) {
     // Stalled coarsening (less than a 20 % reduction) would only add cost.
     if (nc == 0 || static_cast<double>(nc) > 0.8 * af.n) break;
     Level& L = levels_[static_cast<size_t>(nlev_)];
-    smoothed_prolongator(af, strong_, agg_, nc, dfilt_, marker_, L.p);
+    smoothed_prolongator(af, strong_, agg_, nc, dfilt_, mul_, L.p);
     transpose(L.p, nc, L.r);
-    multiply(af, L.p, nc, marker_, ap_, false);
-    multiply(L.r, ap_, nc, marker_, L.a, true);
+    multiply(af, L.p, nc, mul_, ap_, false);
+    multiply(L.r, ap_, nc, mul_, L.a, true);
     partition_rows(L.a, row_col_, row_val_);
     ++nlev_;
     nnz_total += L.a.col.size();
@@ -407,7 +499,7 @@ void Amg::cycle(int l, const std::vector<Real>& b, std::vector<Real>& x) {
     for (Index k = L.p.offset[i]; k < L.p.offset[i + 1]; ++k) s += L.p.val[k] * xc[L.p.col[k]];
     x[i] += s;
   });
-  postsmooth(s, b, x);
+  postsmooth(s, b, x, t);  // t (the residual) is restricted already: scratch
 }
 
 void Amg::apply(const std::vector<Real>& r, std::vector<Real>& z) {

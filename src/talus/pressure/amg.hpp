@@ -22,9 +22,14 @@
 // Application: one V(1,1) cycle with a forward Gauss-Seidel sweep before and a backward sweep
 // after the coarse correction. The backward sweep is the adjoint of the forward one and every
 // coarse operator is symmetric positive definite and solved the same way (exactly on the
-// coarsest level), so the preconditioner is symmetric positive definite and CG stays valid. Setup
-// and cycle are serial apart from matrix-vector products (par::for_each), so the result is bit for
-// bit the same for a given thread count.
+// coarsest level), so the preconditioner is symmetric positive definite and CG stays valid.
+//
+// Threads: on levels above par::kParallelMin rows the Galerkin products run row blocks in
+// parallel (each row summed as on one thread: the hierarchy is the same for any thread count),
+// and the sweeps are hybrid Gauss-Seidel: each thread sweeps its own block of rows, Jacobi
+// between the blocks (the backward hybrid sweep is still the adjoint of the forward one). The
+// cycle therefore depends on the thread count, is the serial one on one thread, and is bit for
+// bit the same for a given thread count. Aggregation and the rest of the setup are serial.
 #include <cstdint>
 #include <vector>
 
@@ -38,6 +43,12 @@ struct AmgStats {
   Index coarsest = 0;              // unknowns on the coarsest level
   double grid_complexity = 0;      // sum of unknowns over levels / fine unknowns
   double operator_complexity = 0;  // sum of nonzeros over levels / fine nonzeros
+};
+
+// Per-thread scratch of the Galerkin products (amg.cpp).
+struct MultiplyScratch {
+  std::vector<std::vector<Index>> marker, col;
+  std::vector<std::vector<Real>> val;
 };
 
 class Amg {
@@ -98,12 +109,13 @@ class Amg {
   std::vector<Real> chol_;
   Index chol_n_ = 0;
   // Setup scratch.
-  std::vector<Index> agg_, first_pass_, marker_;
+  std::vector<Index> agg_, first_pass_;
   std::vector<std::uint8_t> strong_;
   std::vector<Real> dfilt_;
   std::vector<Index> row_col_;  // one row being partitioned
   std::vector<Real> row_val_;
   CsrMatrix ap_;
+  MultiplyScratch mul_;
   AmgStats stats_;
 };
 

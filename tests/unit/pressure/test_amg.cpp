@@ -7,6 +7,7 @@
 #include <random>
 
 #include "../lattice.hpp"
+#include "talus/core/parallel.hpp"
 #include "talus/pressure/ppe.hpp"
 
 using namespace talus;
@@ -218,6 +219,52 @@ TEST(Amg, PpeLaysOutItsRowsForTheSweepsAndAmgReadsThemInPlace) {
   amg.apply(v, mv);
   EXPECT_NEAR(dot(mu, v), dot(u, mv), 1e-12 * std::sqrt(dot(mu, mu) * dot(v, v)));
   EXPECT_GT(dot(u, mu), 0.0);
+}
+
+TEST(Amg, TwoThreadsBuildTheSameHierarchyAndKeepTheCycleSymmetric) {
+  // Above par::kParallelMin rows the Galerkin products run in row blocks (each row summed as on
+  // one thread) and the sweeps are hybrid Gauss-Seidel (Jacobi between the threads' blocks). On
+  // 2 threads: the same hierarchy (levels and complexities equal to the bit), a cycle that
+  // differs from the one-thread cycle (else the hybrid path did not run) but stays symmetric
+  // positive definite (1e-12 relative, as above), and CG within two iterations of one thread
+  // (Jacobi coupling only across one block boundary of a 130 x 130 block).
+  const CsrMatrix a = ppe_block(130, Preconditioner::Amg);
+  ASSERT_GE(a.n, par::kParallelMin);
+  const int before = par::max_threads();
+  par::set_threads(2);
+  if (par::max_threads() < 2) {
+    par::set_threads(before);
+    GTEST_SKIP() << "built without OpenMP";
+  }
+  const auto u = random_vector(a.n, 1), v = random_vector(a.n, 2);
+  const auto b = random_vector(a.n, 3);
+  pressure::Amg two;
+  two.setup(a);
+  std::vector<Real> mu2, mv2, x2;
+  two.apply(u, mu2);
+  two.apply(v, mv2);
+  const auto rep2 = solve(a, b, Preconditioner::Amg, x2);
+  par::set_threads(1);
+  pressure::Amg one;
+  one.setup(a);
+  std::vector<Real> mu1, x1;
+  one.apply(u, mu1);
+  const auto rep1 = solve(a, b, Preconditioner::Amg, x1);
+  par::set_threads(before);
+
+  EXPECT_EQ(two.stats().levels, one.stats().levels);
+  EXPECT_GE(one.stats().levels, 3);
+  EXPECT_EQ(two.stats().coarsest, one.stats().coarsest);
+  EXPECT_EQ(two.stats().operator_complexity, one.stats().operator_complexity);
+  Real d2 = 0;
+  for (size_t i = 0; i < mu1.size(); ++i) d2 += (mu1[i] - mu2[i]) * (mu1[i] - mu2[i]);
+  EXPECT_GT(d2, 0.0) << "two threads gave the one-thread cycle: the hybrid sweeps did not run";
+  EXPECT_NEAR(dot(mu2, v), dot(u, mv2), 1e-12 * std::sqrt(dot(mu2, mu2) * dot(v, v)));
+  EXPECT_GT(dot(u, mu2), 0.0);
+  ASSERT_TRUE(rep1.converged);
+  ASSERT_TRUE(rep2.converged);
+  EXPECT_LE(std::abs(rep2.iterations - rep1.iterations), 2)
+      << rep2.iterations << " on two threads against " << rep1.iterations;
 }
 
 TEST(Amg, SetupOnANewMatrixForgetsTheOldOne) {
