@@ -85,9 +85,12 @@ Index aggregate(const CsrMatrix& a, const std::vector<std::uint8_t>& strong,
 // thread: rows(r0, r1, marker, col, val, offset) appends rows [r0, r1) to col / val and writes
 // the end of each into offset[i + 1] relative to col's start, with a marker of `cols` entries
 // set to -1. Block 0 is built in c itself, block t > 0 in ws.col[t] / ws.val[t] and appended, so
-// c is the same for any nt when each row is.
+// c is the same for any nt when each row is. `expect`: the entries c is expected to hold (e.g.
+// its size in the last setup), reserved up front so that a large product is not grown by
+// doubling (a copy and fresh pages each time).
 template <class Rows>
-void build_blocks(Index n, Index cols, int nt, MultiplyScratch& ws, CsrMatrix& c, Rows&& rows) {
+void build_blocks(Index n, Index cols, int nt, MultiplyScratch& ws, CsrMatrix& c, Rows&& rows,
+                  size_t expect = 0) {
   c.n = n;
   c.offset.assign(static_cast<size_t>(n) + 1, 0);
   c.col.clear();
@@ -106,6 +109,9 @@ void build_blocks(Index n, Index cols, int nt, MultiplyScratch& ws, CsrMatrix& c
         auto& val = t == 0 ? c.val : ws.val[static_cast<size_t>(t)];
         col.clear();
         val.clear();
+        const size_t share = expect / static_cast<size_t>(nt) + expect / 20;
+        col.reserve(t == 0 ? (nt == 1 ? expect + expect / 20 : share) : share);
+        val.reserve(col.capacity());
         rows(r0, r1, marker, col, val, c.offset);
       },
       nt);
@@ -229,12 +235,13 @@ void multiply_rows(const CsrMatrix& a, const CsrMatrix& b, Index r0, Index r1,
 // c = a b (a: a.n x inner, b: inner x cols), with the diagonal kept apart when `square`. Each
 // row is summed in the same order for any thread count (bit for bit).
 void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, MultiplyScratch& ws, CsrMatrix& c,
-              bool square) {
-  build_blocks(a.n, cols, blocks_for(a.n, a.col.size()), ws, c,
-               [&](Index r0, Index r1, std::vector<Index>& marker, std::vector<Index>& col,
-                   std::vector<Real>& val, std::vector<Index>& offset) {
-                 multiply_rows(a, b, r0, r1, marker, col, val, offset);
-               });
+              bool square, size_t expect = 0) {
+  build_blocks(
+      a.n, cols, blocks_for(a.n, a.col.size()), ws, c,
+      [&](Index r0, Index r1, std::vector<Index>& marker, std::vector<Index>& col,
+          std::vector<Real>& val,
+          std::vector<Index>& offset) { multiply_rows(a, b, r0, r1, marker, col, val, offset); },
+      expect);
   c.diag.clear();
   if (!square) return;
   c.diag.assign(static_cast<size_t>(c.n), 0.0);
@@ -374,6 +381,7 @@ void Amg::setup(const CsrMatrix& a) {
   // Level objects are kept between setups so that their storage is reused; sized once so that
   // references to coarse operators stay valid while the hierarchy grows.
   if (levels_.size() < static_cast<size_t>(kMaxLevels)) levels_.resize(kMaxLevels);
+  if (ap_nnz_.size() < static_cast<size_t>(kMaxLevels)) ap_nnz_.resize(kMaxLevels, 0);
   Real theta = kTheta;
   size_t nnz_total = a.col.size();
   Index rows_total = a.n;
@@ -386,7 +394,10 @@ void Amg::setup(const CsrMatrix& a) {
     Level& L = levels_[static_cast<size_t>(nlev_)];
     smoothed_prolongator(af, strong_, agg_, nc, dfilt_, mul_, L.p);
     transpose(L.p, nc, L.r);
-    multiply(af, L.p, nc, mul_, ap_, false);
+    // A P is released after each setup; its size is kept to reserve it the next time.
+    size_t& ap_size = ap_nnz_[static_cast<size_t>(nlev_)];
+    multiply(af, L.p, nc, mul_, ap_, false, ap_size);
+    ap_size = ap_.col.size();
     multiply(L.r, ap_, nc, mul_, L.a, true);
     partition_rows(L.a, row_col_, row_val_);
     ++nlev_;

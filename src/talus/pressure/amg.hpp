@@ -115,6 +115,7 @@ class Amg {
   std::vector<Index> row_col_;  // one row being partitioned
   std::vector<Real> row_val_;
   CsrMatrix ap_;
+  std::vector<size_t> ap_nnz_;  // A P's size per level in the last setup
   MultiplyScratch mul_;
   AmgStats stats_;
 };
