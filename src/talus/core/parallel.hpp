@@ -3,6 +3,7 @@
 // computed per-thread in a fixed static partition and combined in thread order, so results are
 // reproducible for a given thread count.
 #include <algorithm>
+#include <exception>
 #include <vector>
 #ifdef _OPENMP
 #include <omp.h>
@@ -16,11 +17,22 @@ namespace talus::par {
 // on a loaded machine a spinning OpenMP thread that has lost its core costs milliseconds.
 inline constexpr Index kParallelMin = 8192;
 
+// The threads a parallel region may get: OMP_NUM_THREADS (or set_threads), within the thread
+// limit (OMP_THREAD_LIMIT).
 inline int max_threads() {
 #ifdef _OPENMP
-  return omp_get_max_threads();
+  return std::max(1, std::min(omp_get_max_threads(), omp_get_thread_limit()));
 #else
   return 1;
+#endif
+}
+
+// Whether the runtime may give a parallel region fewer threads than asked for (OMP_DYNAMIC).
+inline bool dynamic_teams() {
+#ifdef _OPENMP
+  return omp_get_dynamic() != 0;
+#else
+  return false;
 #endif
 }
 
@@ -58,23 +70,35 @@ inline void block_range(Index n, int t, int nt, Index& b, Index& e) {
   e = std::min<Index>(n, b + chunk);
 }
 
-// Waits for every thread of the enclosing `blocks` region (a no-op with a single block).
-inline void barrier() {
+// One block of a `blocks` loop: rows [b, e), block t of count (the team that runs the loop).
+struct Block {
+  int t = 0, count = 1;
+  Index b = 0, e = 0;
+  // Waits for every block of the loop (between phases that read each other's blocks); nothing
+  // with a single block, so a serial loop never enters the OpenMP runtime.
+  void sync() const {
+    if (count > 1) {
 #pragma omp barrier
-}
-
-// body(t, b, e) once for each of the block_count(n) contiguous blocks [b, e) of [0, n), block t
-// on thread t; a single block runs on the calling thread without the OpenMP runtime. For loops
-// whose rows depend on each other within a block (Gauss-Seidel sweeps): the result then depends
-// on the thread count, and is the serial one on one thread. body may call barrier() between
-// phases that read each other's blocks. With nt: that many blocks (at most the thread count), for
-// loops whose rows are too few for the threshold but heavy.
-template <class F>
-void blocks(Index n, F&& body, int nt) {
-  if (nt <= 1) {
-    body(0, Index{0}, n);
-    return;
+    }
   }
+};
+
+// body(Block) once for each contiguous block of [0, n), block t on thread t of a team of at most
+// nt threads (block_count(n) when nt is not given: one block below the parallel threshold, run on
+// the calling thread without the OpenMP runtime); returns the number of blocks, the team's size,
+// which the runtime may make smaller than nt. For loops whose rows depend on each other within a
+// block (Gauss-Seidel sweeps), whose result then depends on the thread count and is the serial
+// one on one thread; and, with nt, for loops whose rows are too few for the threshold but heavy.
+// An exception thrown by body is rethrown after the region (the first one, by thread order of
+// arrival); a body that throws must not call sync().
+template <class F>
+int blocks(Index n, F&& body, int nt) {
+  if (nt <= 1) {
+    body(Block{0, 1, Index{0}, n});
+    return 1;
+  }
+  int team = 1;
+  std::exception_ptr error;
 #pragma omp parallel num_threads(nt)
   {
 #ifdef _OPENMP
@@ -82,14 +106,22 @@ void blocks(Index n, F&& body, int nt) {
 #else
     const int t = 0, nth = 1;
 #endif
-    Index b = 0, e = 0;
-    block_range(n, t, nth, b, e);
-    body(t, b, e);
+    if (t == 0) team = nth;
+    Block blk{t, nth, 0, 0};
+    block_range(n, t, nth, blk.b, blk.e);
+    try {
+      body(blk);
+    } catch (...) {
+#pragma omp critical(talus_par_blocks_error)
+      if (!error) error = std::current_exception();
+    }
   }
+  if (error) std::rethrow_exception(error);
+  return team;
 }
 template <class F>
-void blocks(Index n, F&& body) {
-  blocks(n, body, block_count(n));
+int blocks(Index n, F&& body) {
+  return blocks(n, body, block_count(n));
 }
 
 // Deterministic reduction: each thread reduces a contiguous static block, blocks are combined in

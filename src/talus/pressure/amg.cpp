@@ -84,10 +84,10 @@ Index aggregate(const CsrMatrix& a, const std::vector<std::uint8_t>& strong,
 // Builds the rows of c (n rows, column indices below cols) in nt contiguous blocks, one per
 // thread: rows(r0, r1, marker, col, val, offset) appends rows [r0, r1) to col / val and writes
 // the end of each into offset[i + 1] relative to col's start, with a marker of `cols` entries
-// set to -1. Block 0 is built in c itself, block t > 0 in ws.col[t] / ws.val[t] and appended, so
-// c is the same for any nt when each row is. `expect`: the entries c is expected to hold (e.g.
-// its size in the last setup), reserved up front so that a large product is not grown by
-// doubling (a copy and fresh pages each time).
+// set to -1. Block 0 is built in c itself, block t > 0 in ws.col[t] / ws.val[t] and appended (as
+// many blocks as the team that ran them had), so c is the same for any team when each row is.
+// `expect`: the entries c is expected to hold (e.g. its size in the last setup), reserved up front
+// so that a large product is not grown by doubling (a copy and fresh pages each time).
 template <class Rows>
 void build_blocks(Index n, Index cols, int nt, MultiplyScratch& ws, CsrMatrix& c, Rows&& rows,
                   size_t expect = 0) {
@@ -100,29 +100,31 @@ void build_blocks(Index n, Index cols, int nt, MultiplyScratch& ws, CsrMatrix& c
   ws.marker.resize(static_cast<size_t>(nt));
   ws.col.resize(static_cast<size_t>(nt));
   ws.val.resize(static_cast<size_t>(nt));
-  par::blocks(
+  const int team = par::blocks(
       n,
-      [&](int t, Index r0, Index r1) {
-        auto& marker = ws.marker[static_cast<size_t>(t)];
+      [&](const par::Block& blk) {
+        const auto t = static_cast<size_t>(blk.t);
+        auto& marker = ws.marker[t];
         marker.assign(static_cast<size_t>(cols), -1);
-        auto& col = t == 0 ? c.col : ws.col[static_cast<size_t>(t)];
-        auto& val = t == 0 ? c.val : ws.val[static_cast<size_t>(t)];
+        auto& col = t == 0 ? c.col : ws.col[t];
+        auto& val = t == 0 ? c.val : ws.val[t];
         col.clear();
         val.clear();
-        const size_t share = expect / static_cast<size_t>(nt) + expect / 20;
-        col.reserve(t == 0 ? (nt == 1 ? expect + expect / 20 : share) : share);
+        // Block 0 room for all of c (the others are appended to it), the others for their share.
+        col.reserve(t == 0 ? expect + expect / 20
+                           : expect / static_cast<size_t>(blk.count) + expect / 20);
         val.reserve(col.capacity());
-        rows(r0, r1, marker, col, val, c.offset);
+        rows(blk.b, blk.e, marker, col, val, c.offset);
       },
       nt);
-  if (nt == 1) return;
+  if (team == 1) return;
   size_t total = c.col.size();  // append blocks 1.. to block 0, shifting their row ends
-  for (int t = 1; t < nt; ++t) total += ws.col[static_cast<size_t>(t)].size();
+  for (int t = 1; t < team; ++t) total += ws.col[static_cast<size_t>(t)].size();
   c.col.reserve(total);
   c.val.reserve(total);
-  for (int t = 1; t < nt; ++t) {
+  for (int t = 1; t < team; ++t) {
     Index r0 = 0, r1 = 0;
-    par::block_range(n, t, nt, r0, r1);
+    par::block_range(n, t, team, r0, r1);
     const auto base = static_cast<Index>(c.col.size());
     for (Index i = r0; i < r1; ++i) c.offset[i + 1] += base;
     auto& col = ws.col[static_cast<size_t>(t)];
@@ -258,7 +260,8 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, MultiplyScratc
 // subtracts the lower entries outside them. On one thread this is the serial sweep.
 void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x,
                std::vector<Real>& t) {
-  par::blocks(s.n, [&](int, Index b0, Index b1) {
+  par::blocks(s.n, [&](const par::Block& blk) {
+    const Index b0 = blk.b, b1 = blk.e;
     for (Index i = b0; i < b1; ++i) {
       Real v = b[i];
       for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
@@ -267,7 +270,7 @@ void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real
       }
       x[i] = v * s.inv_diag[i];
     }
-    par::barrier();
+    blk.sync();
     for (Index i = b0; i < b1; ++i) {
       Real v = 0.0;
       for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
@@ -294,9 +297,10 @@ void postsmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Rea
     }
     return;
   }
-  par::blocks(s.n, [&](int, Index b0, Index b1) {
+  par::blocks(s.n, [&](const par::Block& blk) {
+    const Index b0 = blk.b, b1 = blk.e;
     std::copy(x.begin() + b0, x.begin() + b1, x_old.begin() + b0);
-    par::barrier();
+    blk.sync();
     for (Index i = b1 - 1; i >= b0; --i) {
       Real v = b[i];
       for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * x_old[s.col[k]];

@@ -27,9 +27,13 @@
 // Threads: on levels above par::kParallelMin rows the Galerkin products run row blocks in
 // parallel (each row summed as on one thread: the hierarchy is the same for any thread count),
 // and the sweeps are hybrid Gauss-Seidel: each thread sweeps its own block of rows, Jacobi
-// between the blocks (the backward hybrid sweep is still the adjoint of the forward one). The
-// cycle therefore depends on the thread count, is the serial one on one thread, and is bit for
-// bit the same for a given thread count. Aggregation and the rest of the setup are serial.
+// between the blocks. The backward hybrid sweep is still the adjoint of the forward one, so the
+// cycle stays symmetric; it stays positive definite while D - A_cross is (A_cross: the entries
+// coupling different blocks), which holds for the diagonally dominant fine PPE matrix and, with
+// a few blocks, in practice on the coarse levels (not guaranteed there). The cycle therefore
+// depends on the thread count, is the serial one on one thread, and is bit for bit the same for
+// a given thread count. Aggregation and the rest of the setup are serial.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

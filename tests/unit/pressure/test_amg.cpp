@@ -224,17 +224,18 @@ TEST(Amg, PpeLaysOutItsRowsForTheSweepsAndAmgReadsThemInPlace) {
 TEST(Amg, TwoThreadsBuildTheSameHierarchyAndKeepTheCycleSymmetric) {
   // Above par::kParallelMin rows the Galerkin products run in row blocks (each row summed as on
   // one thread) and the sweeps are hybrid Gauss-Seidel (Jacobi between the threads' blocks). On
-  // 2 threads: the same hierarchy (levels and complexities equal to the bit), a cycle that
-  // differs from the one-thread cycle (else the hybrid path did not run) but stays symmetric
-  // positive definite (1e-12 relative, as above), and CG within two iterations of one thread
-  // (Jacobi coupling only across one block boundary of a 130 x 130 block).
+  // 2 threads: the same hierarchy (applied on one thread, it gives the one-thread cycle bit for
+  // bit), a cycle that differs from the one-thread cycle (else the hybrid path did not run) but
+  // stays symmetric positive definite (1e-12 relative, as above), and CG within two iterations of
+  // one thread (Jacobi coupling only across one block boundary of a 130 x 130 block).
   const CsrMatrix a = ppe_block(130, Preconditioner::Amg);
   ASSERT_GE(a.n, par::kParallelMin);
   const int before = par::max_threads();
   par::set_threads(2);
-  if (par::max_threads() < 2) {
+  if (par::max_threads() < 2 || par::dynamic_teams()) {
     par::set_threads(before);
-    GTEST_SKIP() << "built without OpenMP";
+    GTEST_SKIP() << "no second thread for sure (built without OpenMP, a thread limit, or "
+                    "OMP_DYNAMIC)";
   }
   const auto u = random_vector(a.n, 1), v = random_vector(a.n, 2);
   const auto b = random_vector(a.n, 3);
@@ -247,8 +248,9 @@ TEST(Amg, TwoThreadsBuildTheSameHierarchyAndKeepTheCycleSymmetric) {
   par::set_threads(1);
   pressure::Amg one;
   one.setup(a);
-  std::vector<Real> mu1, x1;
+  std::vector<Real> mu1, mu21, x1;
   one.apply(u, mu1);
+  two.apply(u, mu21);  // the two-thread hierarchy applied on one thread
   const auto rep1 = solve(a, b, Preconditioner::Amg, x1);
   par::set_threads(before);
 
@@ -256,6 +258,9 @@ TEST(Amg, TwoThreadsBuildTheSameHierarchyAndKeepTheCycleSymmetric) {
   EXPECT_GE(one.stats().levels, 3);
   EXPECT_EQ(two.stats().coarsest, one.stats().coarsest);
   EXPECT_EQ(two.stats().operator_complexity, one.stats().operator_complexity);
+  ASSERT_EQ(mu21.size(), mu1.size());
+  for (size_t i = 0; i < mu1.size(); ++i)
+    ASSERT_EQ(mu21[i], mu1[i]) << "the hierarchies differ (row " << i << ")";
   Real d2 = 0;
   for (size_t i = 0; i < mu1.size(); ++i) d2 += (mu1[i] - mu2[i]) * (mu1[i] - mu2[i]);
   EXPECT_GT(d2, 0.0) << "two threads gave the one-thread cycle: the hybrid sweeps did not run";
