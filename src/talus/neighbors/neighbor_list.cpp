@@ -7,9 +7,6 @@
 #include <stdexcept>
 
 #include "talus/core/parallel.hpp"
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace talus {
 
@@ -99,7 +96,7 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
   // run would not fit and trimmed to the `used` entries at the end; the blocks are concatenated
   // in order (the same list for any thread count). On one thread the scratch is `out` itself
   // (no second copy of the list in memory).
-  const int nt = n >= par::kParallelMin ? par::max_threads() : 1;
+  const int nt = par::block_count(n);
   if (static_cast<int>(buf_index_.size()) < nt) {
     buf_index_.resize(static_cast<size_t>(nt));
     buf_r2_.resize(static_cast<size_t>(nt));
@@ -133,37 +130,38 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
     fill_rows(out.index, out.r2, 0, n);
     return;
   }
-#pragma omp parallel num_threads(nt)
-  {
-#ifdef _OPENMP
-    const int t = omp_get_thread_num(), nth = omp_get_num_threads();
-#else
-    const int t = 0, nth = 1;
-#endif
-    const Index chunk = (n + nth - 1) / nth;
-    const Index b0 = std::min<Index>(n, chunk * t), b1 = std::min<Index>(n, b0 + chunk);
-    buf_used_[static_cast<size_t>(t)] =
-        fill_rows(buf_index_[static_cast<size_t>(t)], buf_r2_[static_cast<size_t>(t)], b0, b1);
-#pragma omp barrier
-#pragma omp single
-    {
-      // Turn the per-block counts into global offsets.
-      Index base = 0;
-      for (int q = 0; q < nth; ++q) {
-        const Index q0 = std::min<Index>(n, chunk * q), q1 = std::min<Index>(n, q0 + chunk);
-        for (Index i = q0; i < q1; ++i) out.offset[static_cast<size_t>(i) + 1] += base;
-        base += static_cast<Index>(buf_used_[static_cast<size_t>(q)]);
-      }
-      out.index.resize(static_cast<size_t>(base));
-      out.r2.resize(static_cast<size_t>(base));
-    }
-    const auto start = static_cast<std::ptrdiff_t>(out.offset[static_cast<size_t>(b0)]);
-    const auto used = static_cast<std::ptrdiff_t>(buf_used_[static_cast<size_t>(t)]);
-    std::copy(buf_index_[static_cast<size_t>(t)].begin(),
-              buf_index_[static_cast<size_t>(t)].begin() + used, out.index.begin() + start);
-    std::copy(buf_r2_[static_cast<size_t>(t)].begin(),
-              buf_r2_[static_cast<size_t>(t)].begin() + used, out.r2.begin() + start);
+  const int team = par::blocks(
+      n,
+      [&](const par::Block& blk) {
+        const auto t = static_cast<size_t>(blk.t);
+        buf_used_[t] = fill_rows(buf_index_[t], buf_r2_[t], blk.b, blk.e);
+      },
+      nt);
+  // Turn the per-block counts into global offsets, then copy the blocks into place.
+  Index base = 0;
+  for (int q = 0; q < team; ++q) {
+    Index q0 = 0, q1 = 0;
+    par::block_range(n, q, team, q0, q1);
+    for (Index i = q0; i < q1; ++i) out.offset[static_cast<size_t>(i) + 1] += base;
+    base += static_cast<Index>(buf_used_[static_cast<size_t>(q)]);
   }
+  out.index.resize(static_cast<size_t>(base));
+  out.r2.resize(static_cast<size_t>(base));
+  par::blocks(
+      team,
+      [&](const par::Block& blk) {
+        for (Index q = blk.b; q < blk.e; ++q) {
+          Index q0 = 0, q1 = 0;
+          par::block_range(n, static_cast<int>(q), team, q0, q1);
+          const auto start = static_cast<std::ptrdiff_t>(out.offset[static_cast<size_t>(q0)]);
+          const auto used = static_cast<std::ptrdiff_t>(buf_used_[static_cast<size_t>(q)]);
+          const auto& bi = buf_index_[static_cast<size_t>(q)];
+          const auto& br = buf_r2_[static_cast<size_t>(q)];
+          std::copy(bi.begin(), bi.begin() + used, out.index.begin() + start);
+          std::copy(br.begin(), br.begin() + used, out.r2.begin() + start);
+        }
+      },
+      team);
 }
 
 template <int D>
