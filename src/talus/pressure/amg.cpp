@@ -244,8 +244,7 @@ void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, MultiplyScratc
           std::vector<Real>& val,
           std::vector<Index>& offset) { multiply_rows(a, b, r0, r1, marker, col, val, offset); },
       expect);
-  c.diag.clear();
-  if (!square) return;
+  if (!square) return;  // (build_blocks left c.diag empty)
   c.diag.assign(static_cast<size_t>(c.n), 0.0);
   for (Index i = 0; i < c.n; ++i)
     for (Index k = c.offset[i]; k < c.offset[i + 1]; ++k)
@@ -286,27 +285,20 @@ void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real
 // Backward Gauss-Seidel sweep on x (the adjoint of the forward sweep): hybrid as presmooth, each
 // block reading the values outside it from before the sweep (x_old, scratch of size n). The
 // lower entries of a backward sweep read values not yet updated, so they read x_old throughout.
+// With a single block nothing is outside it: x is read in place and x_old is not touched.
 void postsmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x,
                 std::vector<Real>& x_old) {
-  if (par::block_count(s.n) == 1) {
-    for (Index i = s.n - 1; i >= 0; --i) {
-      Real v = b[i];
-      for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * x[s.col[k]];
-      for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
-      x[i] = v * s.inv_diag[i];
-    }
-    return;
-  }
   par::blocks(s.n, [&](const par::Block& blk) {
     const Index b0 = blk.b, b1 = blk.e;
-    std::copy(x.begin() + b0, x.begin() + b1, x_old.begin() + b0);
+    if (blk.count > 1) std::copy(x.begin() + b0, x.begin() + b1, x_old.begin() + b0);
+    const std::vector<Real>& xo = blk.count > 1 ? x_old : x;
     blk.sync();
     for (Index i = b1 - 1; i >= b0; --i) {
       Real v = b[i];
-      for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * x_old[s.col[k]];
+      for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) v -= s.val[k] * xo[s.col[k]];
       for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) {
         const Index j = s.col[k];
-        v -= s.val[k] * (j < b1 ? x[j] : x_old[j]);
+        v -= s.val[k] * (j < b1 ? x[j] : xo[j]);
       }
       x[i] = v * s.inv_diag[i];
     }
