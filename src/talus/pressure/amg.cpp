@@ -82,15 +82,13 @@ Index aggregate(const CsrMatrix& a, const std::vector<std::uint8_t>& strong,
 }
 
 // Builds the rows of c (n rows, column indices below cols) in nt contiguous blocks, one per
-// thread: rows(r0, r1, marker, col, val, offset) appends rows [r0, r1) to col / val and writes
+// thread: rows(t, r0, r1, marker, col, val, offset) appends rows [r0, r1) to col / val and writes
 // the end of each into offset[i + 1] relative to col's start, with a marker of `cols` entries
 // set to -1. Block 0 is built in c itself, block t > 0 in ws.col[t] / ws.val[t] and appended (as
 // many blocks as the team that ran them had), so c is the same for any team when each row is.
-// `expect`: the entries c is expected to hold (e.g. its size in the last setup), reserved up front
-// so that a large product is not grown by doubling (a copy and fresh pages each time).
+// t is the block's index, for per-thread scratch of its own.
 template <class Rows>
-void build_blocks(Index n, Index cols, int nt, MultiplyScratch& ws, CsrMatrix& c, Rows&& rows,
-                  size_t expect = 0) {
+void build_blocks(Index n, Index cols, int nt, MultiplyScratch& ws, CsrMatrix& c, Rows&& rows) {
   c.n = n;
   c.offset.assign(static_cast<size_t>(n) + 1, 0);
   c.col.clear();
@@ -108,13 +106,9 @@ void build_blocks(Index n, Index cols, int nt, MultiplyScratch& ws, CsrMatrix& c
         marker.assign(static_cast<size_t>(cols), -1);
         auto& col = t == 0 ? c.col : ws.col[t];
         auto& val = t == 0 ? c.val : ws.val[t];
-        col.clear();
+        col.clear();  // (c keeps its storage from the last setup)
         val.clear();
-        // Block 0 room for all of c (the others are appended to it), the others for their share.
-        col.reserve(t == 0 ? expect + expect / 20
-                           : expect / static_cast<size_t>(blk.count) + expect / 20);
-        val.reserve(col.capacity());
-        rows(blk.b, blk.e, marker, col, val, c.offset);
+        rows(t, blk.b, blk.e, marker, col, val, c.offset);
       },
       nt);
   if (team == 1) return;
@@ -167,7 +161,7 @@ void smoothed_prolongator(const CsrMatrix& a, const std::vector<std::uint8_t>& s
   const Real omega = 4.0 / (3.0 * rho);
 
   build_blocks(n, nc, blocks_for(n, a.col.size()), ws, p,
-               [&](Index r0, Index r1, std::vector<Index>& marker, std::vector<Index>& col,
+               [&](size_t, Index r0, Index r1, std::vector<Index>& marker, std::vector<Index>& col,
                    std::vector<Real>& val, std::vector<Index>& offset) {
                  for (Index i = r0; i < r1; ++i) {
                    const Index start = static_cast<Index>(col.size());
@@ -191,6 +185,8 @@ void smoothed_prolongator(const CsrMatrix& a, const std::vector<std::uint8_t>& s
                });
 }
 
+}  // namespace
+
 // t = m^T, m having `cols` columns; rows of t list their columns in ascending order.
 void transpose(const CsrMatrix& m, Index cols, CsrMatrix& t) {
   t.n = cols;
@@ -209,24 +205,47 @@ void transpose(const CsrMatrix& m, Index cols, CsrMatrix& t) {
     }
 }
 
-// Rows [r0, r1) of c = a b into col / val (appended), the end of each row into offset[i + 1]
-// (relative to what col held before). marker has `cols` entries, all below col's size on entry.
-void multiply_rows(const CsrMatrix& a, const CsrMatrix& b, Index r0, Index r1,
-                   std::vector<Index>& marker, std::vector<Index>& col, std::vector<Real>& val,
+namespace {
+
+// Rows [r0, r1) of c = r a p, the Galerkin product P^T A P with r = P^T, one row at a time: row
+// I of r a is summed into (rc, rv), its fine columns' positions kept in fmark (a.n entries, all
+// -1 on entry and on return), then multiplied by p into col / val as in multiply_rows. A P is
+// never stored: at 1e6 unknowns it was a scratch of over 100 MB, either kept (memory) or
+// allocated again each setup (fresh pages each step).
+void galerkin_rows(const CsrMatrix& r, const CsrMatrix& a, const CsrMatrix& p, Index r0, Index r1,
+                   std::vector<Index>& marker, std::vector<Index>& fmark, std::vector<Index>& rc,
+                   std::vector<Real>& rv, std::vector<Index>& col, std::vector<Real>& val,
                    std::vector<Index>& offset) {
   for (Index i = r0; i < r1; ++i) {
+    rc.clear();
+    rv.clear();
+    for (Index k = r.offset[i]; k < r.offset[i + 1]; ++k) {
+      const Index f = r.col[k];
+      const Real v = r.val[k];
+      for (Index q = a.offset[f]; q < a.offset[f + 1]; ++q) {
+        const Index j = a.col[q];
+        if (fmark[j] < 0) {
+          fmark[j] = static_cast<Index>(rc.size());
+          rc.push_back(j);
+          rv.push_back(v * a.val[q]);
+        } else {
+          rv[fmark[j]] += v * a.val[q];
+        }
+      }
+    }
     const Index start = static_cast<Index>(col.size());
-    for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
-      const Index j = a.col[k];
-      const Real v = a.val[k];
-      for (Index q = b.offset[j]; q < b.offset[j + 1]; ++q) {
-        const Index cc = b.col[q];
+    for (size_t k = 0; k < rc.size(); ++k) {
+      const Index j = rc[k];
+      fmark[j] = -1;
+      const Real v = rv[k];
+      for (Index q = p.offset[j]; q < p.offset[j + 1]; ++q) {
+        const Index cc = p.col[q];
         if (marker[cc] < start) {
           marker[cc] = static_cast<Index>(col.size());
           col.push_back(cc);
-          val.push_back(v * b.val[q]);
+          val.push_back(v * p.val[q]);
         } else {
-          val[marker[cc]] += v * b.val[q];
+          val[marker[cc]] += v * p.val[q];
         }
       }
     }
@@ -234,22 +253,31 @@ void multiply_rows(const CsrMatrix& a, const CsrMatrix& b, Index r0, Index r1,
   }
 }
 
-// c = a b (a: a.n x inner, b: inner x cols), with the diagonal kept apart when `square`. Each
-// row is summed in the same order for any thread count (bit for bit).
-void multiply(const CsrMatrix& a, const CsrMatrix& b, Index cols, MultiplyScratch& ws, CsrMatrix& c,
-              bool square, size_t expect = 0) {
-  build_blocks(
-      a.n, cols, blocks_for(a.n, a.col.size()), ws, c,
-      [&](Index r0, Index r1, std::vector<Index>& marker, std::vector<Index>& col,
-          std::vector<Real>& val,
-          std::vector<Index>& offset) { multiply_rows(a, b, r0, r1, marker, col, val, offset); },
-      expect);
-  if (!square) return;  // (build_blocks left c.diag empty)
+}  // namespace
+
+void galerkin(const CsrMatrix& r, const CsrMatrix& a, const CsrMatrix& p, Index nc,
+              MultiplyScratch& ws, CsrMatrix& c) {
+  const int nt = blocks_for(nc, r.col.size() * (a.col.size() / std::max<size_t>(1, a.n)));
+  ws.fine_mark.resize(static_cast<size_t>(std::max(1, nt)));
+  build_blocks(nc, nc, nt, ws, c,
+               [&](size_t t, Index r0, Index r1, std::vector<Index>& marker,
+                   std::vector<Index>& col, std::vector<Real>& val, std::vector<Index>& offset) {
+                 auto& fmark = ws.fine_mark[t];
+                 fmark.assign(static_cast<size_t>(a.n), -1);
+                 // The row of P^T A in the block's own vectors: their headers change on every
+                 // entry, and side by side in a shared array they would share a cache line
+                 // between threads.
+                 std::vector<Index> rc;
+                 std::vector<Real> rv;
+                 galerkin_rows(r, a, p, r0, r1, marker, fmark, rc, rv, col, val, offset);
+               });
   c.diag.assign(static_cast<size_t>(c.n), 0.0);
   for (Index i = 0; i < c.n; ++i)
     for (Index k = c.offset[i]; k < c.offset[i + 1]; ++k)
       if (c.col[k] == i) c.diag[i] = c.val[k];
 }
+
+namespace {
 
 // Forward Gauss-Seidel from x = 0, x = (D + L)^-1 b, and the residual it leaves,
 // t = b - A x = -U x (exact in exact arithmetic: (D + L) x = b): one pass over the matrix for
@@ -377,7 +405,6 @@ void Amg::setup(const CsrMatrix& a) {
   // Level objects are kept between setups so that their storage is reused; sized once so that
   // references to coarse operators stay valid while the hierarchy grows.
   if (levels_.size() < static_cast<size_t>(kMaxLevels)) levels_.resize(kMaxLevels);
-  if (ap_nnz_.size() < static_cast<size_t>(kMaxLevels)) ap_nnz_.resize(kMaxLevels, 0);
   Real theta = kTheta;
   size_t nnz_total = a.col.size();
   Index rows_total = a.n;
@@ -390,11 +417,7 @@ void Amg::setup(const CsrMatrix& a) {
     Level& L = levels_[static_cast<size_t>(nlev_)];
     smoothed_prolongator(af, strong_, agg_, nc, dfilt_, mul_, L.p);
     transpose(L.p, nc, L.r);
-    // A P is released after each setup; its size is kept to reserve it the next time.
-    size_t& ap_size = ap_nnz_[static_cast<size_t>(nlev_)];
-    multiply(af, L.p, nc, mul_, ap_, false, ap_size);
-    ap_size = ap_.col.size();
-    multiply(L.r, ap_, nc, mul_, L.a, true);
+    galerkin(L.r, af, L.p, nc, mul_, L.a);
     partition_rows(L.a, row_col_, row_val_);
     ++nlev_;
     nnz_total += L.a.col.size();
@@ -402,7 +425,6 @@ void Amg::setup(const CsrMatrix& a) {
     theta *= 0.5;
   }
   coarse_factor(op(nlev_));
-  ap_ = CsrMatrix{};
   split_.resize(static_cast<size_t>(nlev_));
   sweep_.resize(static_cast<size_t>(nlev_));
   fine_sorted_ = CsrMatrix{};

@@ -53,7 +53,16 @@ struct AmgStats {
 struct MultiplyScratch {
   std::vector<std::vector<Index>> marker, col;
   std::vector<std::vector<Real>> val;
+  std::vector<std::vector<Index>> fine_mark;  // P^T A P: positions in a row of P^T A
 };
+
+// t = m^T, m having `cols` columns; rows of t list their columns in ascending order.
+void transpose(const CsrMatrix& m, Index cols, CsrMatrix& t);
+// c = r a p with r = p^T (r: nc x n, a: n x n, p: n x nc), the Galerkin coarse operator P^T A P,
+// its diagonal also in c.diag. Each row is summed in the same order for any thread count (bit for
+// bit); the row blocks run on threads above the parallel threshold.
+void galerkin(const CsrMatrix& r, const CsrMatrix& a, const CsrMatrix& p, Index nc,
+              MultiplyScratch& ws, CsrMatrix& c);
 
 class Amg {
  public:
@@ -118,8 +127,6 @@ class Amg {
   std::vector<Real> dfilt_;
   std::vector<Index> row_col_;  // one row being partitioned
   std::vector<Real> row_val_;
-  CsrMatrix ap_;
-  std::vector<size_t> ap_nnz_;  // A P's size per level in the last setup
   MultiplyScratch mul_;
   AmgStats stats_;
 };

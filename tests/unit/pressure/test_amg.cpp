@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "../lattice.hpp"
@@ -270,6 +271,93 @@ TEST(Amg, TwoThreadsBuildTheSameHierarchyAndKeepTheCycleSymmetric) {
   ASSERT_TRUE(rep2.converged);
   EXPECT_LE(std::abs(rep2.iterations - rep1.iterations), 2)
       << rep2.iterations << " on two threads against " << rep1.iterations;
+}
+
+TEST(Amg, GalerkinProductEqualsTheDenseTripleProductOnAnyThreadCount) {
+  // The coarse operator P^T A P is formed one coarse row at a time, without storing A P. Against
+  // the dense product, for a random sparse symmetric A (2 000 rows, up to 17 entries a row) and a
+  // random sparse P (150 columns, 1 to 6 entries a row): every entry to 1e-12 of the largest
+  // (each is a sum of a few hundred rounded products of order-one values, so the error is a few
+  // 1e-14), no column twice in a row, c.diag the diagonal of c. Two threads (above the parallel
+  // threshold the rows are built in blocks) give c bit for bit.
+  const Index n = 2000, nc = 150;
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<Real> u(-1.0, 1.0);
+  std::uniform_int_distribution<Index> any_row(0, n - 1), any_col(0, nc - 1);
+  std::vector<std::map<Index, Real>> arow(static_cast<size_t>(n)), prow(static_cast<size_t>(n));
+  for (Index i = 0; i < n; ++i) {
+    arow[i][i] += 10.0;
+    for (int k = 0; k < 8; ++k) {
+      const Index j = any_row(gen);
+      const Real v = u(gen);
+      arow[i][j] += v;
+      if (j != i) arow[j][i] += v;
+    }
+    const int m = 1 + static_cast<int>(gen() % 6);
+    for (int k = 0; k < m; ++k) prow[i][any_col(gen)] = u(gen);
+  }
+  auto csr = [](const std::vector<std::map<Index, Real>>& rows) {
+    CsrMatrix c;
+    c.n = static_cast<Index>(rows.size());
+    c.offset.push_back(0);
+    for (Index i = 0; i < c.n; ++i) {
+      for (const auto& [j, v] : rows[i]) {
+        c.col.push_back(j);
+        c.val.push_back(v);
+      }
+      c.offset.push_back(static_cast<Index>(c.col.size()));
+    }
+    return c;
+  };
+  const CsrMatrix a = csr(arow), p = csr(prow);
+  CsrMatrix r;
+  pressure::transpose(p, nc, r);
+  // Dense reference: A P (n x nc), then P^T (A P).
+  std::vector<Real> ap(static_cast<size_t>(n * nc), 0.0), ref(static_cast<size_t>(nc * nc), 0.0);
+  for (Index i = 0; i < n; ++i)
+    for (const auto& [j, av] : arow[i])
+      for (const auto& [c, pv] : prow[j]) ap[i * nc + c] += av * pv;
+  for (Index i = 0; i < n; ++i)
+    for (const auto& [c, pv] : prow[i])
+      for (Index d = 0; d < nc; ++d) ref[c * nc + d] += pv * ap[i * nc + d];
+  Real scale = 0;
+  for (const Real v : ref) scale = std::max(scale, std::abs(v));
+
+  const int before = par::max_threads();
+  par::set_threads(1);
+  pressure::MultiplyScratch ws;
+  CsrMatrix c1;
+  pressure::galerkin(r, a, p, nc, ws, c1);
+  ASSERT_EQ(c1.n, nc);
+  std::vector<Real> got(static_cast<size_t>(nc * nc), 0.0);
+  std::vector<char> seen(static_cast<size_t>(nc * nc), 0);
+  for (Index i = 0; i < nc; ++i)
+    for (Index k = c1.offset[i]; k < c1.offset[i + 1]; ++k) {
+      const auto at = static_cast<size_t>(i * nc + c1.col[k]);
+      ASSERT_FALSE(seen[at]) << "column " << c1.col[k] << " twice in row " << i;
+      seen[at] = 1;
+      got[at] = c1.val[k];
+    }
+  for (Index i = 0; i < nc; ++i) {
+    EXPECT_EQ(c1.diag[i], got[static_cast<size_t>(i * nc + i)]) << "row " << i;
+    for (Index d = 0; d < nc; ++d) {
+      const auto at = static_cast<size_t>(i * nc + d);
+      ASSERT_NEAR(got[at], ref[at], 1e-12 * scale) << "entry (" << i << ", " << d << ")";
+    }
+  }
+
+  par::set_threads(2);
+  if (par::max_threads() < 2 || par::dynamic_teams()) {
+    par::set_threads(before);
+    GTEST_SKIP() << "no second thread for sure: the two-thread product is not checked";
+  }
+  CsrMatrix c2;
+  pressure::galerkin(r, a, p, nc, ws, c2);
+  par::set_threads(before);
+  EXPECT_EQ(c2.offset, c1.offset);
+  EXPECT_EQ(c2.col, c1.col);
+  EXPECT_EQ(c2.val, c1.val);
+  EXPECT_EQ(c2.diag, c1.diag);
 }
 
 TEST(Amg, SetupOnANewMatrixForgetsTheOldOne) {
