@@ -73,7 +73,9 @@ void Simulation<D>::refresh_material_arrays() {
   for (const auto& m : case_cfg_.materials)
     if (m.kind == Kind::Solid) mu_solid = std::max(mu_solid, m.friction_coefficient);
   has_solids_ = false;
+  moving_.clear();
   for (Index i = 0; i < n; ++i) {
+    if (is_moving(ps_.kind[i])) moving_.push_back(i);
     const auto& m = case_cfg_.materials[static_cast<size_t>(ps_.material[i])];
     rho_[i] = m.density;
     nu_[i] = 0.0;
@@ -229,8 +231,8 @@ void Simulation<D>::solve_pressure(StepReport& rep, Real dt, const std::vector<V
   const bool corrected = num.gradient == config::Gradient::Corrected;
   auto uses_pressure = [&](Index j) { return ps_.kind[j] != Kind::Dummy; };
   acc_.assign(static_cast<size_t>(n), Vec<D>::Zero());
-  par::for_each(n, [&](Index i) {
-    if (!is_moving(ps_.kind[i])) return;
+  par::for_each(static_cast<Index>(moving_.size()), [&](Index k) {
+    const Index i = moving_[static_cast<size_t>(k)];
     Real pmin = ps_.p[i];
     for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
       const Index j = nl_.index[k];

@@ -123,6 +123,10 @@ class Simulation {
   long steps_ = 0;
   Index lost_total_ = 0;
   std::vector<Real> rho_, nu_, mu_, p_h_;
+  // The fluid and solid particles, in index order: the loops that skip walls and dummies run over
+  // this list so that the threads' static shares hold equal numbers of moving particles (a tank
+  // is built before its contents, so an equal share of all indices can be nearly all walls).
+  std::vector<Index> moving_;
   std::vector<Vec<D>> u_prev_, accel_prev_, pressure_acc_;
   models::Friction<D> friction_;
   bool has_solids_ = false;
