@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "../lattice.hpp"
+#include "talus/core/parallel.hpp"
 #include "talus/neighbors/neighbor_list.hpp"
 
 using namespace talus;
@@ -56,4 +57,37 @@ TEST(NeighborSearch, InteriorLatticeSiteHasN0Neighbours) {
   NeighborSearch<3> s3;
   s3.build(y, 2.1, nl);
   EXPECT_EQ(nl.count(3 * 49 + 3 * 7 + 3), 32);
+}
+
+TEST(NeighborSearch, TwoThreadsBuildTheOneThreadListAboveTheParallelThreshold) {
+  // Above par::kParallelMin particles the rows are filled in blocks, one per thread, and copied
+  // into place. 3D random points (20 000, about 30 neighbours each), the list built on two threads:
+  // the one-thread list bit for bit (offsets, order, distances), and the neighbours of every
+  // 50th particle those of brute force.
+  const auto x = test::random_points<3>(20000, 1.0, 5);
+  const Real radius = 0.07;
+  const int before = par::max_threads();
+  par::set_threads(1);
+  NeighborSearch<3> s1;
+  NeighborList one;
+  s1.build(x, radius, one);
+  par::set_threads(2);
+  const bool two_threads = par::max_threads() >= 2 && !par::dynamic_teams();
+  NeighborSearch<3> s2;
+  NeighborList two;
+  s2.build(x, radius, two);
+  s2.build(x, radius, two);  // a second build reuses the buffers of the first
+  par::set_threads(before);
+  EXPECT_GT(one.pairs(), 20u * x.size());
+  for (Index i = 0; i < one.rows(); i += 50) {
+    std::vector<Index> got(one.index.begin() + one.begin(i), one.index.begin() + one.end(i)), want;
+    for (Index j = 0; j < static_cast<Index>(x.size()); ++j)
+      if (j != i && (x[j] - x[i]).squaredNorm() < radius * radius) want.push_back(j);
+    std::sort(got.begin(), got.end());
+    ASSERT_EQ(got, want) << "row " << i;
+  }
+  if (!two_threads) GTEST_SKIP() << "no second thread for sure: the blocks were not checked";
+  EXPECT_EQ(two.offset, one.offset);
+  EXPECT_EQ(two.index, one.index);
+  EXPECT_EQ(two.r2, one.r2);
 }
