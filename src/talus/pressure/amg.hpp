@@ -15,9 +15,9 @@
 //
 // Memory: the sweeps read every level in place, its rows laid out lower part, diagonal, upper part
 // (every coarse operator is reordered so after its Galerkin product; the PPE writes the fine
-// matrix so for AMG); another fine matrix is swept from a reordered copy. The Galerkin
-// scratch A P is released after each setup (docs/performance-notes.md, "Where the 2D memory
-// goes").
+// matrix so for AMG); another fine matrix is swept from a reordered copy. The Galerkin product
+// is formed one coarse row at a time (a row of P^T A, then times P), so A P is never stored
+// (docs/performance-notes.md, "Session 8").
 //
 // Application: one V(1,1) cycle with a forward Gauss-Seidel sweep before and a backward sweep
 // after the coarse correction. The backward sweep is the adjoint of the forward one and every
