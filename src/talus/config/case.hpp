@@ -63,12 +63,13 @@ enum class Gradient { Standard, Corrected };               // pressure gradient 
 enum class CompressibilityRhs { None, PreviousPressure };  // alpha P^n term on the RHS
 // Auto: IncompleteCholesky below auto_amg_rows(D) pressure rows (non-dummy particles), Amg at or
 // above. Measured crossovers of the per-step PPE cost (docs/method-choices.md): about 2 700 rows
-// in 2D (paper/fluid2 at l0 = 5 / 3.5 mm), about 300 000 in 3D (cases/dam-break-3d at l0 = 3.3 /
-// 1.5 mm; IC(0) iterations grow slowly there). The 2D threshold is set higher, at 5 000, so that
-// the paper-size cases keep IC(0), 5 % faster there (AMG: 13 % faster at 4 300 rows).
+// in 2D (paper/fluid2 at l0 = 5 / 3.5 mm), about 90 000 in 3D (cases/dam-break-3d at l0 = 3.3 /
+// 2.5 mm since the Galerkin product without A P, session 8; 300 000 before). The 2D threshold is
+// set higher, at 5 000, so that the paper-size cases keep IC(0), 2-5 % faster there (AMG: 13 %
+// faster at 4 300 rows).
 enum class Preconditioner { Jacobi, IncompleteCholesky, Amg, Auto };
 constexpr long auto_amg_rows(int dimension) {
-  return dimension == 3 ? 300000 : 5000;
+  return dimension == 3 ? 100000 : 5000;
 }
 // The preconditioner p stands for with `rows` pressure rows in `dimension` D (p itself unless
 // Auto).
