@@ -209,9 +209,10 @@ namespace {
 
 // Rows [r0, r1) of c = r a p, the Galerkin product P^T A P with r = P^T, one row at a time: row
 // I of r a is summed into (rc, rv), its fine columns' positions kept in fmark (a.n entries, all
-// -1 on entry and on return), then multiplied by p into col / val as in multiply_rows. A P is
-// never stored: at 1e6 unknowns it was a scratch of over 100 MB, either kept (memory) or
-// allocated again each setup (fresh pages each step).
+// -1 on entry and on return), then multiplied by p into col / val (marker: positions of the coarse
+// columns, each below col's size at the row's start until the row sets it). A P is never
+// stored: kept, it costs memory; released after each setup, as before, its pages came back every
+// step (39 000 page faults a step, about 156 MB, in the 1e6-particle 3D dam break).
 void galerkin_rows(const CsrMatrix& r, const CsrMatrix& a, const CsrMatrix& p, Index r0, Index r1,
                    std::vector<Index>& marker, std::vector<Index>& fmark, std::vector<Index>& rc,
                    std::vector<Real>& rv, std::vector<Index>& col, std::vector<Real>& val,
