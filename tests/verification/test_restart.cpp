@@ -54,6 +54,27 @@ TEST(Restart, InterruptedRunEndsBitForBitLikeUninterrupted) {
   }
 }
 
+TEST(Restart, MultigridRunEndsBitForBitLikeARunThatWroteTheSameCheckpoint) {
+  // With multigrid the pressure solver keeps a hierarchy's coarse levels for several steps
+  // (numerics.amg_setup_interval), which a checkpoint does not hold. A checkpoint therefore drops
+  // them (Simulation::checkpointed, as `talus run` calls it), and the run restarted from it ends
+  // bit for bit where the run that wrote it ends. Both must really have kept levels.
+  auto c = io::read_case(verify::case_path("paper/fluid2.yaml"),
+                         {"numerics.preconditioner=amg", "numerics.amg_setup_interval=10"});
+  Simulation<2> whole(c);
+  run_steps(whole, 67);
+  const auto st = whole.state();
+  whole.checkpointed();
+  run_steps(whole, 43);
+  EXPECT_GT(whole.pressure_solver().multigrid_reuses(), 50);
+  Simulation<2> second(c);
+  second.restore(io::decode_checkpoint<2>(io::encode_checkpoint<2>(st), "checkpoint in memory"));
+  run_steps(second, 43);
+  EXPECT_GT(second.pressure_solver().multigrid_reuses(), 20);
+  EXPECT_EQ(second.time(), whole.time());
+  expect_identical(whole.particles(), second.particles());
+}
+
 TEST(Restart, CorruptedOrTruncatedCheckpointIsRefused) {
   const auto c = io::read_case(verify::case_path("hydrostatic/case.yaml"));
   Simulation<2> s(c);

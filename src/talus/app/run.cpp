@@ -150,6 +150,7 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
                  static_cast<double>(total_iters),     quiet_since};
     for (const auto& t : tally) st.driver.push_back(static_cast<double>(t.count));
     last_checkpoint = io::write_checkpoint<D>(dir, st);
+    sim.checkpointed();
     return last_checkpoint;
   };
   // Checkpoints of older versions carry 6 driver values (no warning counts).

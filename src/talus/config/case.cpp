@@ -311,6 +311,9 @@ void check_numerics(const Numerics& n, Checks& ck) {
   }
   ck.need(n.ppe_tolerance > 0.0 && n.ppe_tolerance < 1.0, p + "ppe_tolerance", n.ppe_tolerance,
           "a number in (0, 1)");
+  if (n.amg_setup_interval < 1) {
+    ck.add(p + "amg_setup_interval", std::to_string(n.amg_setup_interval), "an integer >= 1");
+  }
   if (n.ppe_max_iterations < 1) {
     ck.add(p + "ppe_max_iterations", std::to_string(n.ppe_max_iterations), "an integer >= 1");
   }

@@ -62,14 +62,14 @@ enum class DensityAt { StepStart, Predicted };             // which n enters the
 enum class Gradient { Standard, Corrected };               // pressure gradient (method 4, 10.1)
 enum class CompressibilityRhs { None, PreviousPressure };  // alpha P^n term on the RHS
 // Auto: IncompleteCholesky below auto_amg_rows(D) pressure rows (non-dummy particles), Amg at or
-// above. Measured crossovers of the per-step PPE cost (docs/method-choices.md): about 2 700 rows
-// in 2D (paper/fluid2 at l0 = 5 / 3.5 mm), about 90 000 in 3D (cases/dam-break-3d at l0 = 3.3 /
-// 2.5 mm since the Galerkin product without A P, session 8; 300 000 before). The 2D threshold is
-// set higher, at 5 000, so that the paper-size cases keep IC(0), 2-5 % faster there (AMG: 13 %
-// faster at 4 300 rows).
+// above: 5 000 in 2D and 3D. With the hierarchy kept between steps (numerics.amg_setup_interval,
+// session 9) multigrid is the faster at every size measured (docs/method-choices.md): from
+// 5 624 rows in 3D (cases/dam-break-3d at 10 mm) and 2 242 in 2D (paper/fluid2). The 2D
+// threshold stays above the paper cases all the same: paper/solid2's deposit amplifies the
+// change of solver into a deposit that is no longer a straight slope (r^2 0.944 against 0.977).
 enum class Preconditioner { Jacobi, IncompleteCholesky, Amg, Auto };
-constexpr long auto_amg_rows(int dimension) {
-  return dimension == 3 ? 100000 : 5000;
+constexpr long auto_amg_rows(int /*dimension*/) {
+  return 5000;
 }
 // The preconditioner p stands for with `rows` pressure rows in `dimension` D (p itself unless
 // Auto).
@@ -148,6 +148,10 @@ struct Numerics {
   // 1.55 x at 8 082, 2.5 x at 24 000 (method-choices.md): auto picks by the row count.
   Preconditioner preconditioner = Preconditioner::Auto;
   double ppe_tolerance = 1.0e-8;  // -, relative residual |r|/|b|
+  // steps: a new multigrid hierarchy at least every this many steps; between, the coarse levels
+  // are kept (1: a new one every step). Also rebuilt after a step that took more than
+  // pressure::kReuseGrowth times the iterations of the step that built it (docs/method-choices.md).
+  int amg_setup_interval = 10;
   int ppe_max_iterations = 2000;
   OnTrouble on_ppe_failure = OnTrouble::Stop;        // not converged at the cap: stop or warn
   OnTrouble on_courant_violation = OnTrouble::Stop;  // dt_fixed above Courant 1, 10 steps

@@ -645,6 +645,7 @@ const NumericsKey kNumericsKeys[] = {
     {"preconditioner", &Numerics::preconditioner},
     {"ppe_tolerance", &Numerics::ppe_tolerance},
     {"ppe_max_iterations", &Numerics::ppe_max_iterations},
+    {"amg_setup_interval", &Numerics::amg_setup_interval},
     {"on_ppe_failure", &Numerics::on_ppe_failure},
     {"on_courant_violation", &Numerics::on_courant_violation},
     {"max_lost_particles", &Numerics::max_lost_particles},

@@ -429,23 +429,7 @@ void Amg::setup(const CsrMatrix& a) {
   split_.resize(static_cast<size_t>(nlev_));
   sweep_.resize(static_cast<size_t>(nlev_));
   fine_sorted_ = CsrMatrix{};
-  for (int l = 0; l < nlev_; ++l) {
-    Split& s = split_[static_cast<size_t>(l)];
-    // Every coarse operator is laid out for the sweeps (partition_rows above), and so is the
-    // PPE's fine matrix for AMG; another fine matrix is swept from a reordered copy.
-    const CsrMatrix* m = &op(l);
-    if (!partitioned(*m, s.diag_pos)) {
-      fine_sorted_ = *m;
-      partition_rows(fine_sorted_, row_col_, row_val_);
-      m = &fine_sorted_;
-      if (!partitioned(*m, s.diag_pos))
-        throw std::invalid_argument("Amg::setup: a matrix row without its diagonal entry");
-    }
-    s.inv_diag.resize(static_cast<size_t>(m->n));
-    for (Index i = 0; i < m->n; ++i) s.inv_diag[i] = 1.0 / m->diag[i];
-    sweep_[static_cast<size_t>(l)] = Sweep{m->n,          m->offset.data(), s.diag_pos.data(),
-                                           m->col.data(), m->val.data(),    s.inv_diag.data()};
-  }
+  for (int l = 0; l < nlev_; ++l) set_sweep(l);
   xw_.resize(static_cast<size_t>(nlev_) + 1);
   bw_.resize(static_cast<size_t>(nlev_) + 1);
   tw_.resize(static_cast<size_t>(nlev_) + 1);
@@ -460,6 +444,61 @@ void Amg::setup(const CsrMatrix& a) {
   stats_.grid_complexity = a.n > 0 ? static_cast<double>(rows_total) / a.n : 0.0;
   stats_.operator_complexity =
       a.col.empty() ? 0.0 : static_cast<double>(nnz_total) / static_cast<double>(a.col.size());
+}
+
+void Amg::set_sweep(int l) {
+  Split& s = split_[static_cast<size_t>(l)];
+  // Every coarse operator is laid out for the sweeps (partition_rows), and so is the PPE's fine
+  // matrix for AMG; another fine matrix is swept from a reordered copy.
+  const CsrMatrix* m = &op(l);
+  if (!partitioned(*m, s.diag_pos)) {
+    fine_sorted_ = *m;
+    partition_rows(fine_sorted_, row_col_, row_val_);
+    m = &fine_sorted_;
+    if (!partitioned(*m, s.diag_pos))
+      throw std::invalid_argument("Amg::setup: a matrix row without its diagonal entry");
+  }
+  s.inv_diag.resize(static_cast<size_t>(m->n));
+  for (Index i = 0; i < m->n; ++i) s.inv_diag[i] = 1.0 / m->diag[i];
+  sweep_[static_cast<size_t>(l)] = Sweep{m->n,          m->offset.data(), s.diag_pos.data(),
+                                         m->col.data(), m->val.data(),    s.inv_diag.data()};
+}
+
+bool Amg::reuse(const CsrMatrix& a, const std::vector<Index>& map) {
+  if (nlev_ == 0) {
+    setup(a);
+    return false;
+  }
+  if (map.size() != static_cast<size_t>(a.n))
+    throw std::invalid_argument("Amg::reuse: the row map does not match the matrix");
+  fine_ = &a;
+  // Row r of the new prolongation is row map[r] of the current one: counts, offsets, then the
+  // rows copied (in parallel; each row is a copy, so the result is the same for any threads).
+  const CsrMatrix& p = levels_[0].p;
+  p_next_.n = a.n;
+  p_next_.offset.assign(static_cast<size_t>(a.n) + 1, 0);
+  for (Index r = 0; r < a.n; ++r) {
+    const Index q = map[r];
+    if (q >= p.n) throw std::invalid_argument("Amg::reuse: a row map entry beyond the hierarchy");
+    p_next_.offset[r + 1] = p_next_.offset[r] + (q >= 0 ? p.offset[q + 1] - p.offset[q] : 0);
+  }
+  p_next_.col.resize(static_cast<size_t>(p_next_.offset[a.n]));
+  p_next_.val.resize(p_next_.col.size());
+  p_next_.diag.clear();
+  par::for_each(a.n, [&](Index r) {
+    const Index q = map[r];
+    if (q < 0) return;
+    std::copy(p.col.begin() + p.offset[q], p.col.begin() + p.offset[q + 1],
+              p_next_.col.begin() + p_next_.offset[r]);
+    std::copy(p.val.begin() + p.offset[q], p.val.begin() + p.offset[q + 1],
+              p_next_.val.begin() + p_next_.offset[r]);
+  });
+  std::swap(levels_[0].p, p_next_);
+  transpose(levels_[0].p, levels_[0].a.n, levels_[0].r);
+  fine_sorted_ = CsrMatrix{};
+  set_sweep(0);
+  for (auto* w : {&xw_[0], &bw_[0], &tw_[0]}) w->resize(static_cast<size_t>(a.n));
+  return true;
 }
 
 void Amg::coarse_factor(const CsrMatrix& a) {

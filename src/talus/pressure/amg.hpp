@@ -19,6 +19,13 @@
 // is formed one coarse row at a time (a row of P^T A, then times P), so A P is never stored
 // (docs/performance-notes.md, "Session 8").
 //
+// Reuse (reuse()): the coarse levels of the last setup kept for a new fine matrix of the next
+// step, its rows taking the prolongation rows of the particles they belong to. The cycle is still
+// symmetric positive definite (any SPD coarse operator keeps it so: the coarse correction
+// I - P A_c^-1 P^T A is at most I in the A-norm, so E = S* C S stays below I for the convergent
+// Gauss-Seidel S), it is only a weaker preconditioner as the coarse operators age
+// (docs/performance-notes.md, "Session 9").
+//
 // Application: one V(1,1) cycle with a forward Gauss-Seidel sweep before and a backward sweep
 // after the coarse correction. The backward sweep is the adjoint of the forward one and every
 // coarse operator is symmetric positive definite and solved the same way (exactly on the
@@ -77,6 +84,11 @@ class Amg {
 
   // Builds the hierarchy for a; a must stay alive and unchanged while apply() is used.
   void setup(const CsrMatrix& a);
+  // Keeps the coarse levels and smooths a in place of the fine matrix: row r of a takes row
+  // map[r] of the current fine prolongation (the last setup's or reuse's; no row when -1). a
+  // must stay alive and unchanged while apply() is used. Without a coarse level it calls
+  // setup(a) instead and returns false.
+  bool reuse(const CsrMatrix& a, const std::vector<Index>& map);
   // z = M^-1 r (one V-cycle from z = 0); r and z have a.n entries.
   void apply(const std::vector<Real>& r, std::vector<Real>& z);
   const AmgStats& stats() const { return stats_; }
@@ -108,6 +120,8 @@ class Amg {
   const CsrMatrix& op(int l) const { return l == 0 ? *fine_ : levels_[l - 1].a; }
   void cycle(int l, const std::vector<Real>& b, std::vector<Real>& x);
   void coarse_factor(const CsrMatrix& a);
+  // What the sweeps of level l read (split_[l], sweep_[l]), from its operator.
+  void set_sweep(int l);
   void coarse_solve(const std::vector<Real>& b, std::vector<Real>& x) const;
 
   const CsrMatrix* fine_ = nullptr;
@@ -127,6 +141,7 @@ class Amg {
   std::vector<Real> dfilt_;
   std::vector<Index> row_col_;  // one row being partitioned
   std::vector<Real> row_val_;
+  CsrMatrix p_next_;  // reuse(): the remapped prolongation before it replaces the fine one
   MultiplyScratch mul_;
   AmgStats stats_;
 };

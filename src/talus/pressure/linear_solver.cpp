@@ -145,7 +145,16 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
   }
   // Auto without the particle kinds (a direct caller): by the matrix size, 2D threshold.
   const auto pc = config::resolve_preconditioner(opt.preconditioner, a.n, 2);
-  if (!opt.prepared || !ready_) prepare(a, pc);
+  if (!opt.prepared || !ready_) {
+    if (pc == config::Preconditioner::Amg && opt.amg_reuse && !opt.prepared) {
+      rep.multigrid = amg_.reuse(a, *opt.amg_reuse) ? SolveReport::Multigrid::Reused
+                                                    : SolveReport::Multigrid::Built;
+      ready_ = true;
+    } else {
+      prepare(a, pc);
+      if (pc == config::Preconditioner::Amg) rep.multigrid = SolveReport::Multigrid::Built;
+    }
+  }
   a.multiply(x, q_);
   par::for_each(n, [&](Index i) { r_[i] = b[i] - q_[i]; });
   Real rnorm = std::sqrt(dot(r_, r_));

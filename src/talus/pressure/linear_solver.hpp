@@ -15,6 +15,9 @@ struct SolveReport {
   int iterations = 0;
   Real residual = 0.0;  // |b - A x| / |b| at exit (0 when b = 0)
   bool converged = false;
+  // The multigrid of this solve: a new hierarchy, or the last one's coarse levels reused
+  // (SolverOptions::amg_reuse); None for another preconditioner, a prepared solve, or b = 0.
+  enum class Multigrid { None, Built, Reused } multigrid = Multigrid::None;
 };
 
 struct SolverOptions {
@@ -24,6 +27,9 @@ struct SolverOptions {
   // The preconditioner of the last solve() or prepare() was built for this matrix: use it as it
   // is (a second right-hand side).
   bool prepared = false;
+  // AMG, not prepared: keep the last hierarchy's coarse levels, row r of this matrix taking row
+  // (*amg_reuse)[r] of its fine prolongation (Amg::reuse), instead of building a new one.
+  const std::vector<Index>* amg_reuse = nullptr;
 };
 
 // The rows of A x = b with the largest |b_i - (A x)_i|, largest first, at most `count` of them,

@@ -153,8 +153,41 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
   rep.unknowns = m;
   rep.preconditioner = pc;
   pc_ = pc;
-  rep.solve = cg_.solve(
-      a_, b_, xk_, SolverOptions{num.ppe_tolerance, num.ppe_max_iterations, rep.preconditioner});
+  SolverOptions opt{num.ppe_tolerance, num.ppe_max_iterations, rep.preconditioner};
+  const bool amg = pc == config::Preconditioner::Amg;
+  if (!amg) hierarchy_rows_.clear();
+  if (amg && hierarchy_rows_.size() == static_cast<size_t>(n) &&
+      hierarchy_age_ < num.amg_setup_interval) {
+    reuse_map_.resize(static_cast<size_t>(m));
+    par::for_each(m, [&](Index r) { reuse_map_[r] = hierarchy_rows_[particle_of_[r]]; });
+    opt.amg_reuse = &reuse_map_;
+    x_start_ = xk_;
+  }
+  rep.solve = cg_.solve(a_, b_, xk_, opt);
+  using Multigrid = SolveReport::Multigrid;
+  if (rep.solve.multigrid == Multigrid::Reused && !rep.solve.converged) {
+    // The kept levels did not get there: the solve again from the same start, with a new
+    // hierarchy (the iterations of both counted).
+    const int spent = rep.solve.iterations;
+    xk_ = x_start_;
+    opt.amg_reuse = nullptr;
+    rep.solve = cg_.solve(a_, b_, xk_, opt);
+    setup_iterations_ = rep.solve.iterations;
+    rep.solve.iterations += spent;
+  } else if (rep.solve.multigrid == Multigrid::Built) {
+    setup_iterations_ = rep.solve.iterations;
+  }
+  if (rep.solve.multigrid == Multigrid::Built) {
+    ++multigrid_setups_;
+    hierarchy_age_ = 1;
+    hierarchy_rows_ = unknown_of_;
+  } else if (rep.solve.multigrid == Multigrid::Reused) {
+    ++multigrid_reuses_;
+    ++hierarchy_age_;
+    hierarchy_rows_ = unknown_of_;
+    if (rep.solve.iterations > kReuseGrowth * setup_iterations_ + 1)
+      hierarchy_age_ = num.amg_setup_interval;
+  }
   write_pressure(p);
   return rep;
 }

@@ -81,6 +81,13 @@ class PressureSolver {
   // squared).
   std::vector<std::pair<Index, Real>> largest_residuals(int count) const;
 
+  // The next solve() builds a new multigrid hierarchy (restarts and checkpoints: what the solver
+  // keeps from step to step beyond the particles would otherwise make a continued run differ).
+  void drop_multigrid() { hierarchy_rows_.clear(); }
+  // Solves with a new multigrid hierarchy, and with the coarse levels of an earlier one.
+  long multigrid_setups() const { return multigrid_setups_; }
+  long multigrid_reuses() const { return multigrid_reuses_; }
+
   const CsrMatrix& matrix() const { return a_; }
   const std::vector<Real>& rhs() const { return b_; }
   // Particle of each unknown (row) of matrix().
@@ -95,6 +102,17 @@ class PressureSolver {
   std::vector<Index> lower_;  // entries left of the diagonal in each row (AMG layout only)
   config::Preconditioner pc_ = config::Preconditioner::Jacobi;  // of the last solve()
   ConjugateGradient cg_;
+  // Multigrid reuse (numerics.amg_setup_interval): the row of each particle in the hierarchy's
+  // fine level (empty: none to reuse), the solves since its setup (1: built by the last), and
+  // the iterations of the solve that built it.
+  std::vector<Index> hierarchy_rows_, reuse_map_;
+  std::vector<Real> x_start_;
+  int hierarchy_age_ = 0, setup_iterations_ = 0;
+  long multigrid_setups_ = 0, multigrid_reuses_ = 0;
 };
+
+// A step that takes more than kReuseGrowth times the iterations of the step that built the kept
+// hierarchy, plus one, has the next step build a new one.
+inline constexpr double kReuseGrowth = 1.2;
 
 }  // namespace talus::pressure

@@ -473,6 +473,7 @@ void Simulation<D>::restore(const SimState<D>& s) {
     if (m < 0 || static_cast<size_t>(m) >= case_cfg_.materials.size())
       throw std::invalid_argument("restore: a particle's material is not in this case");
   ps_ = s.particles;
+  ppe_.drop_multigrid();
   time_ = s.time;
   dt_ = s.dt;
   steps_ = s.steps;

@@ -85,6 +85,10 @@ class Simulation {
   // when the material indices do not fit.
   SimState<D> state() const;
   void restore(const SimState<D>& s);
+  // Call when state() has been written as a checkpoint: the pressure solver drops what it keeps
+  // from step to step beyond the state (the multigrid levels of numerics.amg_setup_interval), so
+  // that this run and one restarted from the checkpoint go on bit for bit alike.
+  void checkpointed() { ppe_.drop_multigrid(); }
 
   // Density of every particle from its material, kg/m^3.
   const std::vector<Real>& density() const { return rho_; }

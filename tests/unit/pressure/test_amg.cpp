@@ -53,6 +53,18 @@ Real dot(const std::vector<Real>& a, const std::vector<Real>& b) {
   return s;
 }
 
+// The cycle of amg on two random vectors of n entries: (M^-1 u, v) = (u, M^-1 v) to 1e-12
+// relative (round-off accumulated over a few thousand entries) and (u, M^-1 u), (v, M^-1 v) > 0.
+void expect_symmetric_positive(pressure::Amg& amg, Index n) {
+  const auto u = random_vector(n, 1), v = random_vector(n, 2);
+  std::vector<Real> mu, mv;
+  amg.apply(u, mu);
+  amg.apply(v, mv);
+  EXPECT_NEAR(dot(mu, v), dot(u, mv), 1e-12 * std::sqrt(dot(mu, mu) * dot(v, v)));
+  EXPECT_GT(dot(u, mu), 0.0);
+  EXPECT_GT(dot(v, mv), 0.0);
+}
+
 pressure::SolveReport solve(const CsrMatrix& a, const std::vector<Real>& b, Preconditioner p,
                             std::vector<Real>& x, Real tol = 1e-8) {
   pressure::ConjugateGradient cg;
@@ -63,10 +75,16 @@ pressure::SolveReport solve(const CsrMatrix& a, const std::vector<Real>& b, Prec
 // The PPE of an m x m particle block (fluid, l0 = 1 cm) solved by `ppe`: Dirichlet on the whole
 // outer layer or on the top row only; the number density n0 (1 + bump sin(0.1 i)) gives the
 // density source (bump = 0: none, so b = 0).
+// jitter > 0 moves each particle by up to jitter l0 in each direction (seeded).
 pressure::PpeReport solve_block(pressure::PressureSolver<2>& ppe, int m,
-                                const config::Numerics& num, bool top_only, Real bump) {
+                                const config::Numerics& num, bool top_only, Real bump,
+                                Real jitter = 0.0, unsigned seed = 1) {
   const Real l0 = 0.01, re = 0.021;
-  const auto x = test::lattice<2>(m, l0);
+  auto x = test::lattice<2>(m, l0);
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<Real> shift(-jitter * l0, jitter * l0);
+  if (jitter > 0)
+    for (auto& q : x) q += Vec<2>(shift(gen), shift(gen));
   NeighborSearch<2> search;
   NeighborList nl;
   search.build(x, re, nl);
@@ -214,12 +232,7 @@ TEST(Amg, PpeLaysOutItsRowsForTheSweepsAndAmgReadsThemInPlace) {
   EXPECT_LT(std::sqrt(d2 / dot(xu, xu)), 1e-6);
   pressure::Amg amg;
   amg.setup(inplace);
-  const auto u = random_vector(inplace.n, 1), v = random_vector(inplace.n, 2);
-  std::vector<Real> mu, mv;
-  amg.apply(u, mu);
-  amg.apply(v, mv);
-  EXPECT_NEAR(dot(mu, v), dot(u, mv), 1e-12 * std::sqrt(dot(mu, mu) * dot(v, v)));
-  EXPECT_GT(dot(u, mu), 0.0);
+  expect_symmetric_positive(amg, inplace.n);
 }
 
 TEST(Amg, TwoThreadsBuildTheSameHierarchyAndKeepTheCycleSymmetric) {
@@ -377,11 +390,146 @@ TEST(Amg, SetupOnANewMatrixForgetsTheOldOne) {
   EXPECT_EQ(reused.stats().levels, fresh.stats().levels);
 }
 
+// Row r of `to` in the rows of `from` (by particle), -1 where the particle is no row of `from`.
+std::vector<Index> row_map(const std::vector<Index>& from, const std::vector<Index>& to) {
+  std::map<Index, Index> row_of;
+  for (size_t r = 0; r < from.size(); ++r) row_of[from[r]] = static_cast<Index>(r);
+  std::vector<Index> map;
+  for (const Index i : to) map.push_back(row_of.count(i) ? row_of[i] : -1);
+  return map;
+}
+
+TEST(Amg, ReuseOnTheSameRowsRepeatsTheCycleBitForBit) {
+  // Kept coarse levels with the identity map on the matrix they were built from: the cycle is
+  // the one of the setup, bit for bit, also when reused twice in a row (the map is applied to
+  // the prolongation the last reuse left).
+  const CsrMatrix a = ppe_block(60, Preconditioner::Amg);
+  pressure::Amg amg;
+  amg.setup(a);
+  ASSERT_GE(amg.stats().levels, 3);
+  const auto r = random_vector(a.n, 3);
+  std::vector<Real> z0, z1, z2;
+  amg.apply(r, z0);
+  std::vector<Index> identity(static_cast<size_t>(a.n));
+  for (Index i = 0; i < a.n; ++i) identity[i] = i;
+  ASSERT_TRUE(amg.reuse(a, identity));
+  amg.apply(r, z1);
+  ASSERT_TRUE(amg.reuse(a, identity));
+  amg.apply(r, z2);
+  for (Index i = 0; i < a.n; ++i) {
+    ASSERT_EQ(z0[i], z1[i]) << i;
+    ASSERT_EQ(z0[i], z2[i]) << i;
+  }
+  // Without a hierarchy there is nothing to keep: reuse() builds one.
+  pressure::Amg empty;
+  EXPECT_FALSE(empty.reuse(a, identity));
+  std::vector<Real> z3;
+  empty.apply(r, z3);
+  for (Index i = 0; i < a.n; ++i) ASSERT_EQ(z0[i], z3[i]) << i;
+}
+
+TEST(Amg, KeptLevelsPreconditionTheNextStepsMatrix) {
+  // The next step's matrix: every particle moved (by up to 0.1 l0 in x and y, about what a step
+  // at Courant 0.2 allows at most), and the top row of unknowns is taken as new (as when the
+  // free surface moves): rows the kept prolongation has no row for. The cycle with
+  // the kept levels must stay symmetric (1e-12 relative, as for a setup) and positive, so that
+  // CG stays valid, and must still do most of a multigrid's work: within 1.5 x (+ 2) of the
+  // iterations with a new hierarchy, and well below the symmetric Gauss-Seidel it is without its
+  // coarse levels (all rows unmapped). Measured: 11 iterations new, 9 kept, 63 unmapped.
+  config::Numerics num;
+  num.preconditioner = Preconditioner::Amg;
+  num.ppe_max_iterations = 1;
+  pressure::PressureSolver<2> before, after;
+  solve_block(before, 60, num, false, 0.0);
+  solve_block(after, 60, num, false, 0.0, 0.1, 4);
+  const CsrMatrix &a1 = before.matrix(), &a2 = after.matrix();
+  auto map = row_map(before.unknown_particles(), after.unknown_particles());
+  ASSERT_EQ(a2.n, a1.n);
+  for (Index r = a2.n - 58; r < a2.n; ++r) map[r] = -1;  // the top row of unknowns: new rows
+  pressure::Amg amg;
+  amg.setup(a1);
+  ASSERT_TRUE(amg.reuse(a2, map));
+  expect_symmetric_positive(amg, a2.n);
+
+  const auto b1 = random_vector(a1.n, 8), b2 = random_vector(a2.n, 9);
+  auto iterations = [&](const std::vector<Index>* m) {
+    pressure::ConjugateGradient cg;
+    std::vector<Real> x1(b1.size(), 0.0), x2(b2.size(), 0.0);
+    const auto first = cg.solve(a1, b1, x1, {1e-8, 5000, Preconditioner::Amg});
+    EXPECT_EQ(first.multigrid, pressure::SolveReport::Multigrid::Built);
+    pressure::SolverOptions opt{1e-8, 5000, Preconditioner::Amg};
+    opt.amg_reuse = m;
+    const auto rep = cg.solve(a2, b2, x2, opt);
+    EXPECT_TRUE(rep.converged);
+    EXPECT_EQ(rep.multigrid, m ? pressure::SolveReport::Multigrid::Reused
+                               : pressure::SolveReport::Multigrid::Built);
+    return rep.iterations;
+  };
+  const std::vector<Index> unmapped(map.size(), -1);
+  const int fresh = iterations(nullptr), kept = iterations(&map), none = iterations(&unmapped);
+  EXPECT_LE(kept, 1.5 * fresh + 2) << "kept " << kept << ", new " << fresh;
+  EXPECT_GT(none, 2 * kept) << "unmapped " << none << ", kept " << kept;
+}
+
+using Mg = pressure::SolveReport::Multigrid;
+
+config::Numerics multigrid_every(int interval) {
+  config::Numerics num;
+  num.preconditioner = Preconditioner::Amg;
+  num.amg_setup_interval = interval;
+  return num;
+}
+
+TEST(Amg, PressureSolverBuildsANewHierarchyEveryIntervalAndAfterADrop) {
+  // numerics.amg_setup_interval = 3 on a sequence of unchanged systems (same particles, the
+  // density source changing): a new hierarchy on solves 1, 4, 7, the levels kept on the others;
+  // drop_multigrid() makes the next solve build one; interval 1 builds on every solve.
+  auto num = multigrid_every(3);
+  pressure::PressureSolver<2> ppe;
+  std::vector<Mg> seen;
+  for (int k = 0; k < 7; ++k) {
+    const auto rep = solve_block(ppe, 40, num, true, 0.01 * (k + 1));
+    EXPECT_TRUE(rep.solve.converged);
+    seen.push_back(rep.solve.multigrid);
+  }
+  const std::vector<Mg> expect{Mg::Built,  Mg::Reused, Mg::Reused, Mg::Built,
+                               Mg::Reused, Mg::Reused, Mg::Built};
+  EXPECT_EQ(seen, expect);
+  EXPECT_EQ(ppe.multigrid_setups(), 3);
+  EXPECT_EQ(ppe.multigrid_reuses(), 4);
+  EXPECT_EQ(solve_block(ppe, 40, num, true, 0.08).solve.multigrid, Mg::Reused);
+  ppe.drop_multigrid();
+  EXPECT_EQ(solve_block(ppe, 40, num, true, 0.09).solve.multigrid, Mg::Built);
+  num.amg_setup_interval = 1;
+  EXPECT_EQ(solve_block(ppe, 40, num, true, 0.10).solve.multigrid, Mg::Built);
+  EXPECT_EQ(solve_block(ppe, 40, num, true, 0.11).solve.multigrid, Mg::Built);
+}
+
+TEST(Amg, PressureSolverRebuildsAfterAStepThatTookTooManyIterations) {
+  // A step whose kept levels cost more than kReuseGrowth x the iterations of the step that
+  // built them (+ 1) has the next step build a new hierarchy, whatever the interval. Here the
+  // second system has the Dirichlet layer on top only (side and bottom particles become rows
+  // without a prolongation row, and the cycle loses most of its coarse correction there).
+  auto num = multigrid_every(100);
+  pressure::PressureSolver<2> ppe;
+  const auto first = solve_block(ppe, 60, num, false, 0.02);
+  ASSERT_EQ(first.solve.multigrid, Mg::Built);
+  const auto second = solve_block(ppe, 60, num, true, 0.02, 0.1, 4);
+  ASSERT_EQ(second.solve.multigrid, Mg::Reused);
+  const bool grew = second.solve.iterations > pressure::kReuseGrowth * first.solve.iterations + 1;
+  EXPECT_EQ(solve_block(ppe, 60, num, true, 0.02, 0.1, 4).solve.multigrid,
+            grew ? Mg::Built : Mg::Reused)
+      << first.solve.iterations << " then " << second.solve.iterations;
+  EXPECT_TRUE(grew) << "the test's second system no longer costs the kept levels more: "
+                    << first.solve.iterations << " then " << second.solve.iterations;
+}
+
 // numerics.preconditioner: auto (the default) uses IC(0) for a 2D system below 5 000 pressure
 // rows (non-dummy particles) and AMG from there: by the particle kinds in the PPE, by the matrix
 // size in a direct solve. A wrong pick shows as another preconditioner or iteration count.
 TEST(Amg, AutoPicksIncompleteCholeskyBelowTheThresholdAndAmgAbove) {
   EXPECT_EQ(config::auto_amg_rows(2), 5000);
+  EXPECT_EQ(config::auto_amg_rows(3), 5000);
   // 1 600 and 6 400 particles with the top row Dirichlet; and 5 184 particles with the whole
   // outer layer Dirichlet, 4 900 unknowns: the rows count, not the unknowns, so AMG.
   for (auto [m, top_only] : {std::pair{40, true}, std::pair{80, true}, std::pair{72, false}}) {
