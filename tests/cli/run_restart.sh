@@ -39,12 +39,13 @@ check "--checkpoint-every 0 turns the case's checkpoints off" "[ ! -e $tmp/k3/ch
 "$talus" run "$case_file" --out "$tmp/k4" --force -q --max-steps 3 -j 1 --checkpoint-every -5 2> "$tmp/k4.err"
 check "--checkpoint-every -5 is a usage error (exit 1)" "[ $? -eq 1 ] && grep -qi 'checkpoint-every' $tmp/k4.err"
 # With multigrid the solver keeps a hierarchy's coarse levels between steps; each checkpoint
-# drops them, so a restart ends byte for byte like a run that wrote the same checkpoints.
+# drops them, so a restart ends byte for byte like a run that wrote the same checkpoints (step
+# 67 is off the schedule of new hierarchies, 1, 11, ..., so the test fails without the drop).
 amg=(--set numerics.preconditioner=amg --set numerics.amg_setup_interval=10 -j 1)
-"$talus" run "$case_file" --out "$tmp/m" --force -q --max-steps 70 --checkpoint-every 35 "${amg[@]}"
-"$talus" run "$case_file" --out "$tmp/m" -q --max-steps 120 --restart --checkpoint-every 35 "${amg[@]}"
+"$talus" run "$case_file" --out "$tmp/m" --force -q --max-steps 67 --checkpoint-every 67 "${amg[@]}"
+"$talus" run "$case_file" --out "$tmp/m" -q --max-steps 120 --restart --checkpoint-every 67 "${amg[@]}"
 check "multigrid restart exits 0" "[ $? -eq 0 ]"
-"$talus" run "$case_file" --out "$tmp/n" --force -q --max-steps 120 --checkpoint-every 35 "${amg[@]}"
+"$talus" run "$case_file" --out "$tmp/n" --force -q --max-steps 120 --checkpoint-every 67 "${amg[@]}"
 check "multigrid: same final frame bytes as the run with the same checkpoints" \
   "cmp -s $tmp/m/$(last "$tmp/m") $tmp/n/$(last "$tmp/n")"
 # A corrupted newest checkpoint is skipped with a warning naming it; with none valid, exit 3.

@@ -21,10 +21,10 @@
 //
 // Reuse (reuse()): the coarse levels of the last setup kept for a new fine matrix of the next
 // step, its rows taking the prolongation rows of the particles they belong to. The cycle is still
-// symmetric positive definite (any SPD coarse operator keeps it so: the coarse correction
-// I - P A_c^-1 P^T A is at most I in the A-norm, so E = S* C S stays below I for the convergent
-// Gauss-Seidel S), it is only a weaker preconditioner as the coarse operators age
-// (docs/performance-notes.md, "Session 9").
+// symmetric positive definite with any SPD coarse operator: on two levels it is
+// B = M^-T D M^-1 + X A_c^-1 X^T with M = D + L the forward sweep and X = (I - M^-T A) P, an SPD
+// part plus a positive semi-definite one (and so on down the levels). An aged hierarchy is only a
+// weaker preconditioner (docs/method-choices.md, "The coarse levels kept between steps").
 //
 // Application: one V(1,1) cycle with a forward Gauss-Seidel sweep before and a backward sweep
 // after the coarse correction. The backward sweep is the adjoint of the forward one and every

@@ -164,32 +164,34 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
     x_start_ = xk_;
   }
   rep.solve = cg_.solve(a_, b_, xk_, opt);
-  using Multigrid = SolveReport::Multigrid;
-  if (rep.solve.multigrid == Multigrid::Reused && !rep.solve.converged) {
+  int spent = 0;
+  if (rep.solve.multigrid == SolveReport::Multigrid::Reused && !rep.solve.converged) {
     // The kept levels did not get there: the solve again from the same start, with a new
     // hierarchy (the iterations of both counted).
-    const int spent = rep.solve.iterations;
+    spent = rep.solve.iterations;
     xk_ = x_start_;
     opt.amg_reuse = nullptr;
     rep.solve = cg_.solve(a_, b_, xk_, opt);
-    setup_iterations_ = rep.solve.iterations;
-    rep.solve.iterations += spent;
-  } else if (rep.solve.multigrid == Multigrid::Built) {
-    setup_iterations_ = rep.solve.iterations;
   }
-  if (rep.solve.multigrid == Multigrid::Built) {
+  track_multigrid(rep.solve, num.amg_setup_interval);
+  rep.solve.iterations += spent;
+  write_pressure(p);
+  return rep;
+}
+
+template <int D>
+void PressureSolver<D>::track_multigrid(const SolveReport& s, int interval) {
+  if (s.multigrid == SolveReport::Multigrid::Built) {
     ++multigrid_setups_;
     hierarchy_age_ = 1;
+    setup_iterations_ = s.iterations;
     hierarchy_rows_ = unknown_of_;
-  } else if (rep.solve.multigrid == Multigrid::Reused) {
+  } else if (s.multigrid == SolveReport::Multigrid::Reused) {
     ++multigrid_reuses_;
     ++hierarchy_age_;
     hierarchy_rows_ = unknown_of_;
-    if (rep.solve.iterations > kReuseGrowth * setup_iterations_ + 1)
-      hierarchy_age_ = num.amg_setup_interval;
+    if (s.iterations > kReuseGrowth * setup_iterations_ + 1) hierarchy_age_ = interval;
   }
-  write_pressure(p);
-  return rep;
 }
 
 template <int D>
@@ -217,6 +219,8 @@ PpeReport PressureSolver<D>::resolve(const PpeInput<D>& in, const std::vector<Ve
   SolverOptions opt{num.ppe_tolerance, num.ppe_max_iterations, pc_};
   opt.prepared = true;
   rep.solve = cg_.solve(a_, b_, xk_, opt);
+  // (A solve() that returned early for b = 0 left no preconditioner: this one built it.)
+  track_multigrid(rep.solve, num.amg_setup_interval);
   write_pressure(p);
   return rep;
 }

@@ -96,6 +96,9 @@ class PressureSolver {
  private:
   // p from the last iterate: the unknowns' values clamped to P >= 0, every other particle 0.
   void write_pressure(std::vector<Real>& p) const;
+  // After a solve: what the next one may keep (the rows of a new or remapped hierarchy, its age;
+  // a step that took too many iterations ages it out).
+  void track_multigrid(const SolveReport& s, int interval);
   CsrMatrix a_;
   std::vector<Real> b_, xk_;
   std::vector<Index> unknown_of_, particle_of_;

@@ -428,29 +428,31 @@ TEST(Amg, ReuseOnTheSameRowsRepeatsTheCycleBitForBit) {
   for (Index i = 0; i < a.n; ++i) ASSERT_EQ(z0[i], z3[i]) << i;
 }
 
-TEST(Amg, KeptLevelsPreconditionTheNextStepsMatrix) {
-  // The next step's matrix: every particle moved (by up to 0.1 l0 in x and y, about what a step
-  // at Courant 0.2 allows at most), and the top row of unknowns is taken as new (as when the
-  // free surface moves): rows the kept prolongation has no row for. The cycle with
-  // the kept levels must stay symmetric (1e-12 relative, as for a setup) and positive, so that
-  // CG stays valid, and must still do most of a multigrid's work: within 1.5 x (+ 2) of the
-  // iterations with a new hierarchy, and well below the symmetric Gauss-Seidel it is without its
-  // coarse levels (all rows unmapped). Measured: 11 iterations new, 9 kept, 63 unmapped.
+// CG iterations on the next step's matrix with a new hierarchy, with the levels kept from the
+// last step's (the correct row map), without coarse levels (all rows unmapped) and with the
+// prolongation rows shuffled among the rows (a map applied to the wrong rows). The last step:
+// a 60 x 60 block, Dirichlet on the whole outer layer or (top_before) on the top row only; the
+// next: every particle moved by up to 0.1 l0 in x and y (about the most a step at Courant 0.2
+// allows), Dirichlet as top_after says, and its top row of unknowns taken as new (rows the
+// kept prolongation has no row for). Also checks that the kept cycle is symmetric (1e-12
+// relative, as for a setup) and positive, so that CG stays valid.
+struct KeptIterations {
+  int fresh, kept, none, shuffled;
+};
+KeptIterations kept_iterations(bool top_before, bool top_after) {
   config::Numerics num;
   num.preconditioner = Preconditioner::Amg;
   num.ppe_max_iterations = 1;
   pressure::PressureSolver<2> before, after;
-  solve_block(before, 60, num, false, 0.0);
-  solve_block(after, 60, num, false, 0.0, 0.1, 4);
+  solve_block(before, 60, num, top_before, 0.0);
+  solve_block(after, 60, num, top_after, 0.0, 0.1, 4);
   const CsrMatrix &a1 = before.matrix(), &a2 = after.matrix();
   auto map = row_map(before.unknown_particles(), after.unknown_particles());
-  ASSERT_EQ(a2.n, a1.n);
-  for (Index r = a2.n - 58; r < a2.n; ++r) map[r] = -1;  // the top row of unknowns: new rows
+  for (Index r = a2.n - 58; r < a2.n; ++r) map[r] = -1;
   pressure::Amg amg;
   amg.setup(a1);
-  ASSERT_TRUE(amg.reuse(a2, map));
+  EXPECT_TRUE(amg.reuse(a2, map));
   expect_symmetric_positive(amg, a2.n);
-
   const auto b1 = random_vector(a1.n, 8), b2 = random_vector(a2.n, 9);
   auto iterations = [&](const std::vector<Index>* m) {
     pressure::ConjugateGradient cg;
@@ -466,9 +468,53 @@ TEST(Amg, KeptLevelsPreconditionTheNextStepsMatrix) {
     return rep.iterations;
   };
   const std::vector<Index> unmapped(map.size(), -1);
-  const int fresh = iterations(nullptr), kept = iterations(&map), none = iterations(&unmapped);
-  EXPECT_LE(kept, 1.5 * fresh + 2) << "kept " << kept << ", new " << fresh;
-  EXPECT_GT(none, 2 * kept) << "unmapped " << none << ", kept " << kept;
+  auto shuffled = map;
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(5));
+  return {iterations(nullptr), iterations(&map), iterations(&unmapped), iterations(&shuffled)};
+}
+
+TEST(Amg, KeptLevelsPreconditionTheNextStepsMatrix) {
+  // The same free surface (the row map is the identity but for the new top row): the kept
+  // levels do a multigrid's work, within 1.5 x (+ 2) of the iterations of a new hierarchy, and
+  // well below the cycle without coarse levels or with shuffled rows. Measured: 11 new, 9 kept,
+  // 63 unmapped, 127 shuffled.
+  const auto same = kept_iterations(false, false);
+  EXPECT_LE(same.kept, 1.5 * same.fresh + 2) << "kept " << same.kept << ", new " << same.fresh;
+  EXPECT_GT(same.none, 2 * same.kept) << "unmapped " << same.none << ", kept " << same.kept;
+  EXPECT_GT(same.shuffled, 2 * same.kept) << "shuffled " << same.shuffled;
+  // The surface grew (the sides and bottom become Dirichlet), so row r takes another row's
+  // prolongation row: the right map must beat both controls by 2 x. Measured: 11 new, 24 kept
+  // (the coarse operators still see the old boundary: the growth rule's case), 63 unmapped,
+  // 164 shuffled.
+  const auto grew = kept_iterations(true, false);
+  EXPECT_GT(grew.none, 2 * grew.kept) << "unmapped " << grew.none << ", kept " << grew.kept;
+  EXPECT_GT(grew.shuffled, 2 * grew.kept) << "shuffled " << grew.shuffled << ", kept " << grew.kept;
+}
+
+TEST(Amg, PressureSolverRepeatsAFailedSolveWithANewHierarchy) {
+  // Kept levels that do not reach the tolerance within ppe_max_iterations: the solve is repeated
+  // from the same start with a new hierarchy, which converges; both solves' iterations are
+  // reported, and the true residual of the result meets the tolerance. The second system (the
+  // Dirichlet layer on top only, particles moved) costs the kept levels of the first (outer
+  // layer Dirichlet) more than 20 iterations, a new hierarchy 11: the cap of 20 lies between
+  // (measured: 10 for the first system, 20 + 11 = 31 reported for the second).
+  config::Numerics num;
+  num.preconditioner = Preconditioner::Amg;
+  num.amg_setup_interval = 100;
+  num.ppe_max_iterations = 20;
+  num.on_ppe_failure = config::OnTrouble::Warn;
+  pressure::PressureSolver<2> ppe;
+  const auto first = solve_block(ppe, 60, num, false, 0.02);
+  ASSERT_TRUE(first.solve.converged);
+  const auto second = solve_block(ppe, 60, num, true, 0.02, 0.1, 4);
+  EXPECT_TRUE(second.solve.converged);
+  EXPECT_EQ(second.solve.multigrid, pressure::SolveReport::Multigrid::Built);
+  EXPECT_GT(second.solve.iterations, num.ppe_max_iterations);
+  EXPECT_EQ(ppe.multigrid_setups(), 2);
+  EXPECT_EQ(ppe.multigrid_reuses(), 0);
+  const auto worst = ppe.largest_residuals(1);
+  ASSERT_EQ(worst.size(), 1u);
+  EXPECT_LE(worst[0].second, 1e-8);  // a row's share is at most the whole relative residual
 }
 
 using Mg = pressure::SolveReport::Multigrid;
