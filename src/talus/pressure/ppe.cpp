@@ -161,15 +161,14 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
     reuse_map_.resize(static_cast<size_t>(m));
     par::for_each(m, [&](Index r) { reuse_map_[r] = hierarchy_rows_[particle_of_[r]]; });
     opt.amg_reuse = &reuse_map_;
-    x_start_ = xk_;
   }
   rep.solve = cg_.solve(a_, b_, xk_, opt);
   int spent = 0;
   if (rep.solve.multigrid == SolveReport::Multigrid::Reused && !rep.solve.converged) {
-    // The kept levels did not get there: the solve again from the same start, with a new
-    // hierarchy (the iterations of both counted).
+    // The kept levels did not get there: the solve again from the same start (P^n, which p
+    // still holds), with a new hierarchy (the iterations of both counted).
     spent = rep.solve.iterations;
-    xk_ = x_start_;
+    par::for_each(m, [&](Index r) { xk_[r] = p[particle_of_[r]]; });
     opt.amg_reuse = nullptr;
     rep.solve = cg_.solve(a_, b_, xk_, opt);
   }

@@ -109,7 +109,6 @@ class PressureSolver {
   // fine level (empty: none to reuse), the solves since its setup (1: built by the last), and
   // the iterations of the solve that built it.
   std::vector<Index> hierarchy_rows_, reuse_map_;
-  std::vector<Real> x_start_;
   int hierarchy_age_ = 0, setup_iterations_ = 0;
   long multigrid_setups_ = 0, multigrid_reuses_ = 0;
 };
