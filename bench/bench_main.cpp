@@ -2,6 +2,7 @@
 // with l0 = 5 mm / s (s = 1, 2, 4, 8 in 2D; 10 mm / s in 3D), so N grows by 4 (8) per level.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 
 #include "talus/geometry/build.hpp"
@@ -65,6 +66,144 @@ void number_density(benchmark::State& st) {
     benchmark::DoNotOptimize(n.data());
   }
   st.counters["N"] = ps.size();
+  st.SetItemsProcessed(st.iterations() * ps.size());
+}
+
+// A scaled dam break's particles and neighbour list, with the fields the operators read: a
+// hydrostatic pressure and a shear velocity (both smooth, so every pair does its arithmetic).
+template <int D>
+struct Lattice {
+  config::Case c;
+  ParticleSet<D> ps;
+  NeighborList nl;
+  kernel::Reference ref;
+  std::vector<Real> p, n;
+  std::vector<Vec<D>> u;
+  Lattice(int scale, config::Kind kind) : c(dam_break(D, scale, kind)) {
+    ps = geometry::build_particles<D>(c);
+    NeighborSearch<D>().build(ps.x, 2.1 * c.l0, nl);
+    ref = kernel::lattice_reference<D>(c.l0, 2.1 * c.l0);
+    p.resize(static_cast<size_t>(ps.size()));
+    n.resize(p.size());
+    u.resize(p.size());
+    for (Index i = 0; i < ps.size(); ++i) {
+      p[i] = 1000.0 * 9.81 * std::max(0.0, 0.3 - ps.x[i][D - 1]);
+      u[i] = Vec<D>::Zero();
+      u[i][0] = ps.x[i][D - 1];
+    }
+    const auto s = support();
+    for (Index i = 0; i < ps.size(); ++i)
+      n[i] = ops::number_density(s, i, [](Index) { return true; });
+  }
+  ops::Support<D> support() const {
+    const Real re = 2.1 * c.l0;
+    return ops::Support<D>{ps.x, nl, re * re, ref.n0, ref.lambda};
+  }
+};
+
+// One MPS operator over the fluid particles (as a step evaluates them; walls and dummies only
+// lend their support): 0 the gradient of the pressure correction (corrected, minimum-pressure
+// reference, the case's floor), 1 the divergence of the velocity, 2 the Laplacian of the velocity
+// (viscosity).
+template <int D>
+void operators(benchmark::State& st) {
+  const Lattice<D> l(static_cast<int>(st.range(0)), config::Kind::Fluid);
+  const auto s = l.support();
+  std::vector<Index> fluid;
+  for (Index i = 0; i < l.ps.size(); ++i)
+    if (l.ps.kind[i] == config::Kind::Fluid) fluid.push_back(i);
+  std::vector<Vec<D>> out(static_cast<size_t>(l.ps.size()));
+  std::vector<Real> div(out.size());
+  auto all = [](Index) { return true; };
+  for (auto _ : st) {
+    switch (st.range(1)) {
+      case 0:
+        for (const Index i : fluid) {
+          Real pmin = l.p[i];
+          for (Index k = l.nl.begin(i); k < l.nl.end(i); ++k)
+            pmin = std::min(pmin, l.p[l.nl.index[k]]);
+          out[i] = ops::gradient<D>(s, l.p, pmin, i, true, all, l.c.numerics.gradient_floor);
+        }
+        break;
+      case 1:
+        for (const Index i : fluid)
+          div[i] = ops::divergence<D>(s, l.u, i, [](Index) { return 1.0; });
+        break;
+      default:
+        for (const Index i : fluid) out[i] = ops::laplacian<D>(s, l.u, i, all);
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::DoNotOptimize(div.data());
+  }
+  st.counters["N"] = l.ps.size();
+  st.counters["fluid"] = static_cast<double>(fluid.size());
+  st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(fluid.size()));
+}
+
+// The PPE's assembly alone (unknowns, matrix, right-hand side), without the solve: the fluid dam
+// break at rest at its start, free surface detected as in a step, dt 1e-4 s.
+template <int D>
+void ppe_assemble(benchmark::State& st) {
+  const Lattice<D> l(static_cast<int>(st.range(0)), config::Kind::Fluid);
+  const auto s = l.support();
+  Vec<D> up = Vec<D>::Zero();
+  up[D - 1] = 1.0;
+  std::vector<std::uint8_t> surface;
+  pressure::detect_free_surface<D>(s, l.ps.kind, l.n, l.ref.n0, l.ref.count, l.c.numerics, up,
+                                   l.c.l0, surface);
+  std::vector<Real> rho(static_cast<size_t>(l.ps.size()), 1000.0);
+  const pressure::PpeInput<D> in{s, l.ps.kind, l.u, rho, l.n, l.n, surface, l.c.numerics, 1e-4};
+  pressure::PressureSolver<D> ppe;
+  ppe.assemble(in, l.p);  // (the first call allocates the system: a step reuses it)
+  for (auto _ : st) ppe.assemble(in, l.p);
+  st.counters["N"] = l.ps.size();
+  st.counters["unknowns"] = ppe.matrix().n;
+  st.SetItemsProcessed(st.iterations() * l.ps.size());
+}
+
+// The friction of one step (eqs. 6-10, the projected Gauss-Seidel sweeps) on the solid dam break
+// 40 steps into its collapse, this step's gravity increment on its velocities, the inertia part
+// from the last step's accelerations. Each iteration
+// starts from the same velocities and no remembered forces: all of the sweeps (20) run, as they
+// do on every step of the paper's collapses (their 1 nm/s stop is not reached), and the forces
+// are sorted for the next step's warm start as in a run.
+template <int D>
+void friction(benchmark::State& st) {
+  auto c = dam_break(D, static_cast<int>(st.range(0)), config::Kind::Solid);
+  Simulation<D> sim(c);
+  for (int k = 0; k < 39; ++k) sim.advance(1e9);
+  const std::vector<Vec<D>> u39 = sim.particles().u;
+  sim.advance(1e9);
+  const auto& ps = sim.particles();
+  std::vector<Vec<D>> acc(u39.size());  // the last step's, for the inertia part (eq. 6)
+  for (size_t i = 0; i < acc.size(); ++i) acc[i] = (ps.u[i] - u39[i]) / sim.dt();
+  NeighborList nl;
+  NeighborSearch<D>().build(ps.x, 2.1 * c.l0, nl);
+  const auto np = static_cast<size_t>(ps.size());
+  std::vector<Real> rho(np, 1000.0), mu(np, 0.4), ph;
+  Vec<D> g = Vec<D>::Zero();
+  g[D - 1] = -9.81;
+  const models::FrictionParams fp{c.numerics.friction, c.l0, 2.1 * c.l0};
+  models::Friction<D>::overburden(ps.x, ps.kind, rho, g, fp, ph);
+  const Real dt = sim.dt();
+  std::vector<Vec<D>> u0 = ps.u, x, u;
+  for (size_t i = 0; i < np; ++i)
+    if (ps.kind[i] == config::Kind::Solid) u0[i] += dt * g;
+  models::Friction<D> f;
+  models::FrictionReport rep;
+  x = ps.x;  // (a first call allocates the pairs: a step reuses them)
+  u = u0;
+  f.apply(nl, ps.kind, rho, mu, ph, &acc, nullptr, g, fp, dt, x, u, nullptr, &ps.id);
+  for (auto _ : st) {
+    x = ps.x;
+    u = u0;
+    f.set_memory({});
+    rep = f.apply(nl, ps.kind, rho, mu, ph, &acc, nullptr, g, fp, dt, x, u, nullptr, &ps.id);
+    benchmark::DoNotOptimize(u.data());
+  }
+  st.counters["N"] = ps.size();
+  st.counters["pairs"] = rep.pairs;
+  st.counters["limited"] = rep.limited;
   st.SetItemsProcessed(st.iterations() * ps.size());
 }
 
@@ -166,10 +305,27 @@ void overburden(benchmark::State& st) {
 }
 }  // namespace
 
-BENCHMARK(neighbor_build<2>)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
-BENCHMARK(neighbor_build<3>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(number_density<2>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK(overburden<2>)->Arg(1)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+// 2D s = 1 .. 24: 3.1e3 .. 1.1e6 particles; 3D s = 1 .. 4: 1.4e4 .. 4.3e5.
+BENCHMARK(neighbor_build<2>)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(24)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(neighbor_build<3>)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(number_density<2>)->Arg(1)->Arg(4)->Arg(24)->Unit(benchmark::kMillisecond);
+BENCHMARK(number_density<3>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+// Arguments: s, operator (0 gradient, 1 divergence, 2 Laplacian).
+BENCHMARK(operators<2>)->ArgsProduct({{1, 4, 24}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(operators<3>)->ArgsProduct({{1, 4}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(ppe_assemble<2>)->Arg(1)->Arg(4)->Arg(24)->Unit(benchmark::kMillisecond);
+BENCHMARK(ppe_assemble<3>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(overburden<2>)->Arg(1)->Arg(4)->Arg(8)->Arg(24)->Unit(benchmark::kMillisecond);
+BENCHMARK(overburden<3>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(friction<2>)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(friction<3>)->Arg(1)->Unit(benchmark::kMillisecond);
 // Arguments: s, solids (0/1), preconditioner (0 jacobi, 1 incomplete-cholesky, 2 amg,
 // 3 modified-incomplete-cholesky).
 BENCHMARK(whole_step<2>)

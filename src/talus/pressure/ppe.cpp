@@ -65,7 +65,7 @@ void detect_free_surface(const ops::Support<D>& s, const std::vector<Kind>& kind
 }
 
 template <int D>
-PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) {
+void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>& p) {
   const auto& s = in.s;
   const auto& num = in.num;
   const Index n = static_cast<Index>(in.kind.size());
@@ -191,13 +191,20 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
     b_[r] = -rhs + (rhs_pn ? alpha_dt2 * p[i] : 0.0);
     xk_[r] = p[i];
   });
+  pc_ = pc;
+}
 
+template <int D>
+PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) {
+  assemble(in, p);
+  const auto& num = in.num;
+  const Index n = static_cast<Index>(in.kind.size());
+  const Index m = a_.n;
   PpeReport rep;
   rep.unknowns = m;
-  rep.preconditioner = pc;
-  pc_ = pc;
+  rep.preconditioner = pc_;
   SolverOptions opt{num.ppe_tolerance, num.ppe_max_iterations, rep.preconditioner};
-  const bool amg = pc == config::Preconditioner::Amg;
+  const bool amg = pc_ == config::Preconditioner::Amg;
   if (!amg) hierarchy_rows_.clear();
   if (amg && hierarchy_rows_.size() == static_cast<size_t>(n) &&
       hierarchy_age_ < num.amg_setup_interval) {

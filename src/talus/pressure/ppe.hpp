@@ -74,6 +74,9 @@ class PressureSolver {
   // p holds P^n on entry (warm start and the alpha P^n term), P^{n+1} on exit; negative
   // pressure is clamped to 0; Dirichlet and dummy particles get 0.
   PpeReport solve(const PpeInput<D>& in, std::vector<Real>& p);
+  // The first half of solve(): the unknowns, the matrix, the right-hand side and the warm start
+  // of this step (matrix(), rhs()), without the solve. For the micro benchmarks of the assembly.
+  void assemble(const PpeInput<D>& in, const std::vector<Real>& p);
 
   // After solve() with the same input but for the velocity: the solve again for the predicted
   // velocity plus du (only the divergence part of the source changes, by div(du)/dt), from the
