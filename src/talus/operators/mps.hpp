@@ -136,7 +136,13 @@ Vec<D> gradient(const Support<D>& s, const std::vector<Real>& phi, Real phi_ref,
     const Vec<D> r = s.r(i, k);
     const Real ww = s.w(k) / s.nl.r2[static_cast<size_t>(k)];
     g += (phi[static_cast<size_t>(j)] - phi_ref) * ww * r;
-    if (corrected) c += ww * (r * r.transpose());
+    if (corrected) {
+      // c += ww r r^T, entry by entry with Eigen's rounding of that expression, (ww r_a) r_b
+      // (it scales the left factor first), without its temporary matrix.
+      const Vec<D> sr = ww * r;
+      for (int b = 0; b < D; ++b)
+        for (int a = 0; a < D; ++a) c(a, b) += sr[a] * r[b];
+    }
   }
   if (corrected) return corrective_solve<D>(c, g, s.n0, floor);
   return g * (static_cast<Real>(D) / s.n0);
