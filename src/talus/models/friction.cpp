@@ -252,16 +252,35 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
       if (kind[i] == Kind::Solid) v[i] += dt * (*pressure_acc)[i];
   const std::vector<Vec<D>> v0 = v;
 
+  // The pairs' keys in ascending order (unique: one pair per two ids), with each pair's place in
+  // pairs_ as built: merged with the memory's sorted keys for the warm start, and the order in
+  // which the memory is written at the end.
+  keyed_.resize(warm ? pairs_.size() : 0);
+  for (size_t q = 0; q < keyed_.size(); ++q) {
+    bool flip = false;
+    keyed_[q] = {pair_key(pairs_[q], flip), static_cast<std::uint32_t>(q), flip};
+  }
+  std::sort(keyed_.begin(), keyed_.end(),
+            [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
+
   // Warm start: each pair begins from last step's force (times this dt), its normal part taken
   // out and capped, so a pile at rest needs only the change of its friction, not all of it.
   bool warm_used = false;
   if (warm && !memory_.key.empty()) {
-    for (auto& p : pairs_) {
+    // The memory's entry of each pair (-1: none), by one merge of the two sorted key lists.
+    remembered_.assign(pairs_.size(), -1);
+    size_t at = 0;
+    for (const Keyed& kq : keyed_) {
+      while (at < memory_.key.size() && memory_.key[at] < kq.key) ++at;
+      if (at == memory_.key.size()) break;
+      if (memory_.key[at] == kq.key) remembered_[kq.pair] = static_cast<std::int64_t>(at);
+    }
+    for (size_t q = 0; q < pairs_.size(); ++q) {  // in the order built (the sums into v)
+      if (remembered_[q] < 0) continue;
+      auto& p = pairs_[q];
       bool flip = false;
-      const std::uint64_t k = pair_key(p, flip);
-      const auto it = std::lower_bound(memory_.key.begin(), memory_.key.end(), k);
-      if (it == memory_.key.end() || *it != k) continue;
-      Vec<D> J = memory_.force[static_cast<size_t>(it - memory_.key.begin())] * dt;
+      pair_key(p, flip);
+      Vec<D> J = memory_.force[static_cast<size_t>(remembered_[q])] * dt;
       if (flip) J = -J;
       J -= J.dot(p.n) * p.n;
       const Real len = J.norm();
@@ -277,17 +296,25 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   // and downwards (symmetric Gauss-Seidel): what the floor holds reaches the top of a pile within
   // one sweep, and what the top carries reaches the floor within the next, whatever the depth.
   const bool by_height = par.options.ordering == config::FrictionOrdering::Height;
+  // place_[q]: where pair q of the built order now is.
+  place_.resize(pairs_.size());
   if (by_height) {
-    std::vector<Real> key(pairs_.size());
+    // Sorted by (height, place as built): the heights and places side by side, not looked up
+    // through an index array.
+    height_order_.resize(pairs_.size());
     for (size_t k = 0; k < pairs_.size(); ++k)
-      key[k] = std::min(x[pairs_[k].i].dot(up), x[pairs_[k].j].dot(up));
-    std::vector<size_t> order(pairs_.size());
-    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::sort(order.begin(), order.end(),
-              [&](size_t a, size_t b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
-    std::vector<Pair> sorted(pairs_.size());
-    for (size_t k = 0; k < order.size(); ++k) sorted[k] = pairs_[order[k]];
-    pairs_.swap(sorted);
+      height_order_[k] = {std::min(x[pairs_[k].i].dot(up), x[pairs_[k].j].dot(up)), k};
+    std::sort(height_order_.begin(), height_order_.end(), [](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first < b.first : a.second < b.second;
+    });
+    sorted_.resize(pairs_.size());
+    for (size_t k = 0; k < pairs_.size(); ++k) {
+      sorted_[k] = pairs_[height_order_[k].second];
+      place_[height_order_[k].second] = k;
+    }
+    pairs_.swap(sorted_);
+  } else {
+    for (size_t k = 0; k < place_.size(); ++k) place_[k] = k;
   }
   auto sweeps = [&] {
     for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
@@ -331,20 +358,13 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   }
   for (const auto& p : pairs_)
     if (p.J.norm() >= p.jmax * (1 - 1e-9)) ++rep.limited;
-  if (warm) {
-    std::vector<std::pair<std::uint64_t, Vec<D>>> m;
-    m.reserve(pairs_.size());
-    for (const auto& p : pairs_) {
-      bool flip = false;
-      const std::uint64_t k = pair_key(p, flip);
-      m.emplace_back(k, (flip ? -p.J : p.J) / dt);
-    }
-    std::sort(m.begin(), m.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    memory_.key.resize(m.size());
-    memory_.force.resize(m.size());
-    for (size_t k = 0; k < m.size(); ++k) {
-      memory_.key[k] = m[k].first;
-      memory_.force[k] = m[k].second;
+  if (warm) {  // in key order (keyed_), as the next step's merge reads it
+    memory_.key.resize(keyed_.size());
+    memory_.force.resize(keyed_.size());
+    for (size_t k = 0; k < keyed_.size(); ++k) {
+      const Pair& p = pairs_[place_[keyed_[k].pair]];
+      memory_.key[k] = keyed_[k].key;
+      memory_.force[k] = (keyed_[k].flip ? -p.J : p.J) / dt;
     }
   } else {
     memory_ = {};

@@ -93,6 +93,19 @@ class Friction {
     Vec<D> J;  // accumulated impulse on i (j gets -J)
   };
   std::vector<Pair> pairs_;
+  // Per step, kept for their storage: the pairs' keys in ascending order with their place in
+  // pairs_ as built (and whether the lower id is j), the memory entry of each pair as built,
+  // the height order and each built pair's place in it.
+  struct Keyed {
+    std::uint64_t key;
+    std::uint32_t pair;
+    bool flip;
+  };
+  std::vector<Keyed> keyed_;
+  std::vector<std::int64_t> remembered_;
+  std::vector<std::pair<Real, size_t>> height_order_;
+  std::vector<size_t> place_;
+  std::vector<Pair> sorted_;
   std::vector<Real> support_;  // S_i
   std::vector<Real> stress_;   // isotropic contact load of each particle, N/m^3
   Memory memory_;
