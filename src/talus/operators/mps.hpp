@@ -40,9 +40,11 @@ Real number_density(const Support<D>& s, Index i, Use&& use) {
 // (the wall-row flux treatment of method 10.1 (a) needs 0 and 2).
 // One pair's term of that sum, f (u_j - u_i) . r_ij w_ij / r^2 (k: the pair's entry in row i);
 // for a caller that sums it in a pass of its own (the PPE's assembly), then times D / n0.
+// (Always inlined: in the 3D assembly's large loop body the compiler otherwise calls it per pair.)
 template <int D>
-Real divergence_term(const Support<D>& s, const std::vector<Vec<D>>& u, const Vec<D>& ui, Index i,
-                     Index k, Real f) {
+[[gnu::always_inline]] inline Real divergence_term(const Support<D>& s,
+                                                   const std::vector<Vec<D>>& u, const Vec<D>& ui,
+                                                   Index i, Index k, Real f) {
   const Index j = s.nl.index[static_cast<size_t>(k)];
   return f * (u[static_cast<size_t>(j)] - ui).dot(s.r(i, k)) * s.w(k) /
          s.nl.r2[static_cast<size_t>(k)];
