@@ -93,11 +93,11 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
     pvd.load_existing();
     pvd.truncate_after(sim.time());
   }
-  io::CsvSeries series(
-      dir + "/series.csv",
-      {"time_s", "dt_s", "steps", "ppe_iterations", "ppe_residual", "max_speed_m_s",
-       "kinetic_energy_J", "front_x_m", "height_left_m", "max_solid_speed_m_s"},
-      restored.has_value());
+  io::CsvSeries series(dir + "/series.csv",
+                       {"time_s", "dt_s", "steps", "ppe_iterations", "ppe_residual",
+                        "max_speed_m_s", "kinetic_energy_J", "front_x_m", "height_left_m",
+                        "max_solid_speed_m_s", "friction_residual_m_s"},
+                       restored.has_value());
   if (restored) series.truncate_after(sim.time());
   const double x_wall = back_wall_x(c);
   int frame = 0;
@@ -112,7 +112,8 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
                 steps_since > 0 ? static_cast<double>(ppe_iters_since) / steps_since : 0.0,
                 last.ppe_residual, last.max_speed,
                 analysis::kinetic_energy(ps, sim.density(), c.l0), analysis::front_x(ps, c.l0),
-                analysis::height_at(ps, x_wall, c.l0), last.max_solid_speed});
+                analysis::height_at(ps, x_wall, c.l0), last.max_solid_speed,
+                last.friction_residual});
     ppe_iters_since = steps_since = 0;
   };
 

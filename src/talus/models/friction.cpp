@@ -317,6 +317,7 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
     for (size_t k = 0; k < place_.size(); ++k) place_[k] = k;
   }
   auto sweeps = [&] {
+    rep.residual = 0.0;
     for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
       // Largest squared velocity change of this sweep, (m/s)^2; squared norms, so that a pair
       // takes a square root only when its impulse is clamped.
@@ -337,6 +338,7 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
         v[p.j] -= p.inv_mj * dj;
         change2 = std::max(change2, dj.squaredNorm() * (m * m));
       }
+      rep.residual = std::sqrt(change2);
       if (change2 < 1e-18) break;  // converged: below 1 nm/s
     }
   };

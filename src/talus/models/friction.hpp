@@ -44,6 +44,9 @@ struct FrictionReport {
   Index pairs = 0;        // pairs with a normal load
   Index limited = 0;      // pairs at the Coulomb limit (sliding)
   int cold_restarts = 0;  // steps whose warm start raised the kinetic energy, redone cold
+  // What the last sweep still changed: the largest change of a pair's relative velocity in it
+  // (m/s), below 1e-9 when the sweeps stopped converged, else what they left unresolved.
+  Real residual = 0.0;
 };
 
 template <int D>

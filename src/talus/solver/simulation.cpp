@@ -179,6 +179,7 @@ void Simulation<D>::apply_friction(StepReport& rep, Real dt) {
                       &pressure_acc_, gravity_, fp, dt, ps_.x, ps_.u, &ps_.p, &ps_.id);
   rep.friction_pairs = fr.pairs;
   rep.friction_sliding = fr.limited;
+  rep.friction_residual = fr.residual;
   times_.friction += since(t1);
 }
 

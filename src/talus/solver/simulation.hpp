@@ -34,10 +34,11 @@ struct StepReport {
   Index ppe_unknowns = 0;
   config::Preconditioner preconditioner = config::Preconditioner::Jacobi;  // used by the solve
   Real max_speed = 0.0;                                                    // m/s, moving particles
-  Real max_solid_speed = 0.0;  // m/s, solid particles (0 without solids)
-  Index friction_pairs = 0;    // pairs carrying a normal load
-  Index friction_sliding = 0;  // of those, pairs at the Coulomb limit
-  Real courant = 0.0;          // max|u| dt / l0
+  Real max_solid_speed = 0.0;    // m/s, solid particles (0 without solids)
+  Index friction_pairs = 0;      // pairs carrying a normal load
+  Index friction_sliding = 0;    // of those, pairs at the Coulomb limit
+  Real friction_residual = 0.0;  // m/s, what the friction's last sweep still changed
+  Real courant = 0.0;            // max|u| dt / l0
   Index collisions = 0;
   Index lost = 0;  // particles removed this step (left the domain)
   // Trouble the case asked to be warned about (numerics.on_*: warn) instead of stopping:

@@ -122,6 +122,57 @@ TEST(Friction, ImpulseNeverReversesRelativeSliding) {
   }
 }
 
+// The report's residual is what the last sweep still changed. A solid sliding slowly on a wall
+// particle is stopped by the first sweep (its relative velocity changes by all of v0), so with one
+// sweep the residual is v0, and with two the second sweep changes nothing. On a tall jittered
+// column with random velocities the sweeps converge slowly (this one: 39 / 2.7 / 0.31 mm/s after
+// 2 / 20 / 200 sweeps, 1.7e-8 m/s only after 20 000), and the residual says so: above 1 mm/s
+// after 2 sweeps, and falling with the sweeps given.
+TEST(Friction, ReportsWhatTheLastSweepStillChanged) {
+  Pair2 p;
+  const Vec<2> g(0.0, -9.81);
+  std::vector<Real> ph{5 * 1000 * 9.81, 6 * 1000 * 9.81};
+  for (int sweeps : {1, 2}) {
+    auto par = params(config::Strip::Hat);
+    par.options.iterations = sweeps;
+    models::Friction<2> f;
+    std::vector<Vec<2>> x = p.x, u{Vec<2>(1e-4, 0.0), Vec<2>::Zero()};
+    const auto rep = f.apply(p.nl, p.kind, p.rho, p.mu, ph, nullptr, nullptr, g, par, 1e-3, x, u);
+    if (sweeps == 1)
+      EXPECT_NEAR(rep.residual, 1e-4, 1e-15);
+    else
+      EXPECT_LT(rep.residual, 1e-9);
+  }
+
+  Column c(6, 30);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jit(-0.1, 0.1), vel(-0.05, 0.05);
+  for (size_t k = 0; k < c.x.size(); ++k)
+    if (c.kind[k] == Kind::Solid) c.x[k] += c.l0 * Vec<2>(jit(rng), jit(rng));
+  std::vector<Vec<2>> u0(c.x.size(), Vec<2>::Zero());
+  for (size_t k = 0; k < u0.size(); ++k)
+    if (c.kind[k] == Kind::Solid) u0[k] = Vec<2>(vel(rng), vel(rng));
+  std::vector<Real> mu(c.x.size(), 0.6);
+  NeighborList nl;
+  NeighborSearch<2>().build(c.x, 0.021, nl);
+  std::vector<Real> phc;
+  models::Friction<2>::overburden(c.x, c.kind, c.rho, g, params(config::Strip::Hat), phc);
+  double last = 0.0;
+  for (int sweeps : {2, 20, 200}) {
+    auto par = params(config::Strip::Hat);
+    par.options.iterations = sweeps;
+    models::Friction<2> f;
+    std::vector<Vec<2>> x = c.x, u = u0;
+    const auto rep = f.apply(nl, c.kind, c.rho, mu, phc, nullptr, nullptr, g, par, 1e-3, x, u);
+    std::cout << sweeps << " sweeps: residual " << rep.residual << " m/s\n";
+    if (sweeps == 2)
+      EXPECT_GT(rep.residual, 1e-3);
+    else
+      EXPECT_LT(rep.residual, 0.5 * last);
+    last = rep.residual;
+  }
+}
+
 // A pair with no normal load (no gravity, inertia part off) gets no friction.
 TEST(Friction, ZeroNormalLoadGivesNoFriction) {
   Pair2 p;
