@@ -90,6 +90,19 @@ struct Block {
   }
 };
 
+// Inside a `blocks` body: the sum of `value` over the blocks before this one (an exclusive scan
+// across the team, in block order). Every block of the loop must call it, as it waits for all of
+// them; shared[t] holds block t's value after it (shared: at least blk.count entries, not touched
+// by the loop again before a later sync()).
+template <class T>
+T sum_before(const Block& blk, std::vector<T>& shared, T value) {
+  shared[static_cast<size_t>(blk.t)] = value;
+  blk.sync();
+  T base{};
+  for (int q = 0; q < blk.t; ++q) base += shared[static_cast<size_t>(q)];
+  return base;
+}
+
 // body(Block) once for each contiguous block of [0, n), block t on thread t of a team of at most
 // nt threads (block_count(n) when nt is not given: one block below the parallel threshold, run on
 // the calling thread without the OpenMP runtime); returns the number of blocks, the team's size,

@@ -94,10 +94,7 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
           Index total = 0;
           for (Index c = c0; c < c1; ++c)
             for (int q = 0; q < blk.count; ++q) total += cursor_[static_cast<size_t>(q)][c];
-          part_[static_cast<size_t>(blk.t)] = total;
-          blk.sync();
-          Index base = 0;
-          for (int q = 0; q < blk.t; ++q) base += part_[static_cast<size_t>(q)];
+          Index base = par::sum_before(blk, part_, total);
           for (Index c = c0; c < c1; ++c) {
             cell_start_[static_cast<size_t>(c)] = base;
             for (int q = 0; q < blk.count; ++q) {

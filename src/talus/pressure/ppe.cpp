@@ -79,16 +79,13 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
   unknown_of_.resize(static_cast<size_t>(n));
   particle_of_.resize(static_cast<size_t>(n));  // (cut to m below)
   const int nt = par::block_count(n);
-  block_sum_.assign(static_cast<size_t>(nt) + 1, 0);
+  block_sum_.assign(static_cast<size_t>(nt), 0);
   par::blocks(
       n,
       [&](const par::Block& blk) {
         Index c = 0;
         for (Index i = blk.b; i < blk.e; ++i) c += is_unknown(i) ? 1 : 0;
-        block_sum_[static_cast<size_t>(blk.t) + 1] = c;
-        blk.sync();
-        Index next = 0;
-        for (int q = 0; q < blk.t; ++q) next += block_sum_[static_cast<size_t>(q) + 1];
+        Index next = par::sum_before(blk, block_sum_, c);
         for (Index i = blk.b; i < blk.e; ++i) {
           unknown_of_[i] = is_unknown(i) ? next : -1;
           if (unknown_of_[i] >= 0) particle_of_[next++] = i;
@@ -109,7 +106,7 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
   lower_.resize(partitioned ? static_cast<size_t>(m) : 0);
   // Row lengths, then their running sum: within each block, then moved by the blocks before.
   const int mt = par::block_count(m);
-  block_sum_.assign(static_cast<size_t>(mt) + 1, 0);
+  block_sum_.assign(static_cast<size_t>(mt), 0);
   par::blocks(
       m,
       [&](const par::Block& blk) {
@@ -128,10 +125,7 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
           a_.offset[r + 1] = sum;
           if (partitioned) lower_[r] = lo;
         }
-        block_sum_[static_cast<size_t>(blk.t) + 1] = sum;
-        blk.sync();
-        Index base = 0;
-        for (int q = 0; q < blk.t; ++q) base += block_sum_[static_cast<size_t>(q) + 1];
+        const Index base = par::sum_before(blk, block_sum_, sum);
         if (base != 0)
           for (Index r = blk.b; r < blk.e; ++r) a_.offset[r + 1] += base;
       },
