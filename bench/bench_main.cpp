@@ -44,6 +44,7 @@ void neighbor_build(benchmark::State& st) {
   const auto ps = geometry::build_particles<D>(c);
   NeighborSearch<D> s;
   NeighborList nl;
+  s.build(ps.x, 2.1 * c.l0, nl);  // (the first build allocates the list: a step reuses it)
   for (auto _ : st) s.build(ps.x, 2.1 * c.l0, nl);
   st.counters["N"] = ps.size();
   st.counters["pairs/particle"] = static_cast<double>(nl.pairs()) / ps.size();
@@ -259,6 +260,7 @@ void ppe_setup(benchmark::State& st) {
   const auto& sys = ppe_system(static_cast<int>(st.range(0)));
   const auto pc = kPreconditioners[st.range(1)];
   pressure::ConjugateGradient cg;
+  cg.prepare(sys.a, pc);  // (the first setup allocates the factor or hierarchy: a step reuses it)
   for (auto _ : st) cg.prepare(sys.a, pc);
   st.counters["N"] = sys.particles;
   st.counters["unknowns"] = sys.a.n;
@@ -275,8 +277,8 @@ void ppe_setup_solve(benchmark::State& st) {
   const auto& sys = ppe_system(static_cast<int>(st.range(0)));
   const pressure::SolverOptions opt{1e-8, 100000, kPreconditioners[st.range(1)]};
   pressure::ConjugateGradient cg;
-  std::vector<Real> x;
-  pressure::SolveReport rep;
+  std::vector<Real> x = sys.x0;
+  pressure::SolveReport rep = cg.solve(sys.a, sys.b, x, opt);  // (allocates, as a first step)
   for (auto _ : st) {
     x = sys.x0;
     rep = cg.solve(sys.a, sys.b, x, opt);

@@ -113,7 +113,7 @@ class PressureSolver {
   std::vector<Index> unknown_of_, particle_of_;
   std::vector<Index> lower_;      // entries left of the diagonal in each row (AMG layout only)
   std::vector<Index> block_sum_;  // per-thread counts of the numbering and the row offsets
-  config::Preconditioner pc_ = config::Preconditioner::Jacobi;  // of the last solve()
+  config::Preconditioner pc_ = config::Preconditioner::Jacobi;  // of the last assemble()
   ConjugateGradient cg_;
   // Multigrid reuse (numerics.amg_setup_interval): the row of each particle in the hierarchy's
   // fine level (empty: none to reuse), the solves since its setup (1: built by the last), and
