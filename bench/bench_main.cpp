@@ -1,5 +1,5 @@
 // Micro benchmarks of the phases of a step on a scaled dam break: the paper's column and tank
-// with l0 = 5 mm / s (s = 1, 2, 4, 8 in 2D; 10 mm / s in 3D), so N grows by 4 (8) per level.
+// with l0 = 5 mm / s in 2D (s = 1 .. 24), 10 mm / s in 3D (s = 1 .. 4), so N grows as s^2 (s^3).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -102,10 +102,10 @@ struct Lattice {
   }
 };
 
-// One MPS operator over the fluid particles (as a step evaluates them; walls and dummies only
-// lend their support): 0 the gradient of the pressure correction (corrected, minimum-pressure
-// reference, the case's floor), 1 the divergence of the velocity, 2 the Laplacian of the velocity
-// (viscosity).
+// One MPS operator over the fluid particles (as a step evaluates them; walls lend their
+// support): 0 the gradient of the pressure correction as the corrector takes it (corrected, the
+// weighted minimum-pressure reference and the floor of the case's defaults, dummies left out),
+// 1 the divergence of the velocity, 2 the Laplacian of the velocity (viscosity).
 template <int D>
 void operators(benchmark::State& st) {
   const Lattice<D> l(static_cast<int>(st.range(0)), config::Kind::Fluid);
@@ -116,14 +116,17 @@ void operators(benchmark::State& st) {
   std::vector<Vec<D>> out(static_cast<size_t>(l.ps.size()));
   std::vector<Real> div(out.size());
   auto all = [](Index) { return true; };
+  auto uses_pressure = [&](Index j) { return l.ps.kind[j] != config::Kind::Dummy; };
+  const auto& num = l.c.numerics;
   for (auto _ : st) {
     switch (st.range(1)) {
       case 0:
         for (const Index i : fluid) {
           Real pmin = l.p[i];
           for (Index k = l.nl.begin(i); k < l.nl.end(i); ++k)
-            pmin = std::min(pmin, l.p[l.nl.index[k]]);
-          out[i] = ops::gradient<D>(s, l.p, pmin, i, true, all, l.c.numerics.gradient_floor);
+            if (uses_pressure(l.nl.index[k])) pmin = std::min(pmin, l.p[l.nl.index[k]]);
+          const Real pref = l.p[i] - num.pmin_weight * (l.p[i] - pmin);
+          out[i] = ops::gradient<D>(s, l.p, pref, i, true, uses_pressure, num.gradient_floor);
         }
         break;
       case 1:
@@ -142,7 +145,8 @@ void operators(benchmark::State& st) {
 }
 
 // The PPE's assembly alone (unknowns, matrix, right-hand side), without the solve: the fluid dam
-// break at rest at its start, free surface detected as in a step, dt 1e-4 s.
+// break's initial lattice with the Lattice's shear velocity as u*, free surface detected as in a
+// step, dt 1e-4 s.
 template <int D>
 void ppe_assemble(benchmark::State& st) {
   const Lattice<D> l(static_cast<int>(st.range(0)), config::Kind::Fluid);
@@ -164,10 +168,12 @@ void ppe_assemble(benchmark::State& st) {
 
 // The friction of one step (eqs. 6-10, the projected Gauss-Seidel sweeps) on the solid dam break
 // 40 steps into its collapse, this step's gravity increment on its velocities, the inertia part
-// from the last step's accelerations. Each iteration
-// starts from the same velocities and no remembered forces: all of the sweeps (20) run, as they
-// do on every step of the paper's collapses (their 1 nm/s stop is not reached), and the forces
-// are sorted for the next step's warm start as in a run.
+// from the last step's accelerations. Second argument 0: no remembered forces, so all of the
+// sweeps (20) run, as they do on every step of the paper's collapses (their 1 nm/s stop is not
+// reached); 1: warm-started from the forces of the same step at the same state (memory copied in
+// each iteration), which times the merge with the memory too. Either way the pairs' keys are
+// sorted and their forces stored for a next step, as in a run. Counter residual: what the last
+// sweep still changed (m/s).
 template <int D>
 void friction(benchmark::State& st) {
   auto c = dam_break(D, static_cast<int>(st.range(0)), config::Kind::Solid);
@@ -190,21 +196,24 @@ void friction(benchmark::State& st) {
   std::vector<Vec<D>> u0 = ps.u, x, u;
   for (size_t i = 0; i < np; ++i)
     if (ps.kind[i] == config::Kind::Solid) u0[i] += dt * g;
+  const bool warm = st.range(1) != 0;
   models::Friction<D> f;
   models::FrictionReport rep;
-  x = ps.x;  // (a first call allocates the pairs: a step reuses them)
+  x = ps.x;  // (a first call allocates the pairs, and gives the warm start its memory)
   u = u0;
   f.apply(nl, ps.kind, rho, mu, ph, &acc, nullptr, g, fp, dt, x, u, nullptr, &ps.id);
+  const auto memory = f.memory();
   for (auto _ : st) {
     x = ps.x;
     u = u0;
-    f.set_memory({});
+    f.set_memory(warm ? memory : typename models::Friction<D>::Memory{});
     rep = f.apply(nl, ps.kind, rho, mu, ph, &acc, nullptr, g, fp, dt, x, u, nullptr, &ps.id);
     benchmark::DoNotOptimize(u.data());
   }
   st.counters["N"] = ps.size();
   st.counters["pairs"] = rep.pairs;
   st.counters["limited"] = rep.limited;
+  st.counters["residual"] = rep.residual;
   st.SetItemsProcessed(st.iterations() * ps.size());
 }
 
@@ -307,7 +316,7 @@ void overburden(benchmark::State& st) {
 }
 }  // namespace
 
-// 2D s = 1 .. 24: 3.1e3 .. 1.1e6 particles; 3D s = 1 .. 4: 1.4e4 .. 4.3e5.
+// 2D s = 1 .. 24: 3.1e3 .. 1.1e6 particles; 3D s = 1 .. 4: 1.4e4 .. 3.0e5.
 BENCHMARK(neighbor_build<2>)
     ->Arg(1)
     ->Arg(2)
@@ -326,8 +335,9 @@ BENCHMARK(ppe_assemble<2>)->Arg(1)->Arg(4)->Arg(24)->Unit(benchmark::kMillisecon
 BENCHMARK(ppe_assemble<3>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(overburden<2>)->Arg(1)->Arg(4)->Arg(8)->Arg(24)->Unit(benchmark::kMillisecond);
 BENCHMARK(overburden<3>)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK(friction<2>)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK(friction<3>)->Arg(1)->Unit(benchmark::kMillisecond);
+// Arguments: s, warm start (0/1).
+BENCHMARK(friction<2>)->ArgsProduct({{1, 2, 4}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(friction<3>)->ArgsProduct({{1}, {0, 1}})->Unit(benchmark::kMillisecond);
 // Arguments: s, solids (0/1), preconditioner (0 jacobi, 1 incomplete-cholesky, 2 amg,
 // 3 modified-incomplete-cholesky).
 BENCHMARK(whole_step<2>)

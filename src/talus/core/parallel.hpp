@@ -92,8 +92,9 @@ struct Block {
 
 // Inside a `blocks` body: the sum of `value` over the blocks before this one (an exclusive scan
 // across the team, in block order). Every block of the loop must call it, as it waits for all of
-// them; shared[t] holds block t's value after it (shared: at least blk.count entries, not touched
-// by the loop again before a later sync()).
+// them; shared[t] holds block t's value after it (shared: at least blk.count entries). It writes
+// before its barrier and reads after it, so a second call on the same buffer in the same loop
+// needs a blk.sync() between the two.
 template <class T>
 T sum_before(const Block& blk, std::vector<T>& shared, T value) {
   shared[static_cast<size_t>(blk.t)] = value;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -255,6 +256,8 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   // The pairs' keys in ascending order (unique: one pair per two ids), with each pair's place in
   // pairs_ as built: merged with the memory's sorted keys for the warm start, and the order in
   // which the memory is written at the end.
+  if (pairs_.size() > std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("Friction::apply: more than 2^32 friction pairs");
   keyed_.resize(warm ? pairs_.size() : 0);
   for (size_t q = 0; q < keyed_.size(); ++q) {
     bool flip = false;
@@ -273,15 +276,14 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
     for (const Keyed& kq : keyed_) {
       while (at < memory_.key.size() && memory_.key[at] < kq.key) ++at;
       if (at == memory_.key.size()) break;
-      if (memory_.key[at] == kq.key) remembered_[kq.pair] = static_cast<std::int64_t>(at);
+      if (memory_.key[at] == kq.key)
+        remembered_[kq.pair] = 2 * static_cast<std::int64_t>(at) + (kq.flip ? 1 : 0);
     }
     for (size_t q = 0; q < pairs_.size(); ++q) {  // in the order built (the sums into v)
       if (remembered_[q] < 0) continue;
       auto& p = pairs_[q];
-      bool flip = false;
-      pair_key(p, flip);
-      Vec<D> J = memory_.force[static_cast<size_t>(remembered_[q])] * dt;
-      if (flip) J = -J;
+      Vec<D> J = memory_.force[static_cast<size_t>(remembered_[q] / 2)] * dt;
+      if (remembered_[q] % 2 == 1) J = -J;  // (the memory holds the force on the lower id)
       J -= J.dot(p.n) * p.n;
       const Real len = J.norm();
       if (len > p.jmax) J *= p.jmax / len;
@@ -303,21 +305,26 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
     // through an index array.
     height_order_.resize(pairs_.size());
     for (size_t k = 0; k < pairs_.size(); ++k)
-      height_order_[k] = {std::min(x[pairs_[k].i].dot(up), x[pairs_[k].j].dot(up)), k};
+      height_order_[k] = {std::min(x[pairs_[k].i].dot(up), x[pairs_[k].j].dot(up)),
+                          static_cast<std::uint32_t>(k)};
     std::sort(height_order_.begin(), height_order_.end(), [](const auto& a, const auto& b) {
       return a.first != b.first ? a.first < b.first : a.second < b.second;
     });
-    sorted_.resize(pairs_.size());
-    for (size_t k = 0; k < pairs_.size(); ++k) {
-      sorted_[k] = pairs_[height_order_[k].second];
-      place_[height_order_[k].second] = k;
-    }
-    pairs_.swap(sorted_);
+    for (size_t k = 0; k < pairs_.size(); ++k)
+      place_[height_order_[k].second] = static_cast<std::uint32_t>(k);
+    // The pairs moved to their places in pairs_ itself, cycle by cycle (no second array of
+    // pairs): dest[q] is where the pair now at q goes.
+    dest_.assign(place_.begin(), place_.end());
+    for (size_t q = 0; q < pairs_.size(); ++q)
+      while (dest_[q] != q) {
+        const size_t t = dest_[q];
+        std::swap(pairs_[q], pairs_[t]);
+        std::swap(dest_[q], dest_[t]);
+      }
   } else {
-    for (size_t k = 0; k < place_.size(); ++k) place_[k] = k;
+    for (size_t k = 0; k < place_.size(); ++k) place_[k] = static_cast<std::uint32_t>(k);
   }
   auto sweeps = [&] {
-    rep.residual = 0.0;
     for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
       // Largest squared velocity change of this sweep, (m/s)^2; squared norms, so that a pair
       // takes a square root only when its impulse is clamped.

@@ -24,7 +24,9 @@
 // adds the impulse that stops the pair's relative tangential sliding, and the accumulated
 // impulse is clamped once to |J_ij| <= mu_ij N_ij dt, so friction may stop sliding but never
 // reverses it.
+#include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -45,7 +47,8 @@ struct FrictionReport {
   Index limited = 0;      // pairs at the Coulomb limit (sliding)
   int cold_restarts = 0;  // steps whose warm start raised the kinetic energy, redone cold
   // What the last sweep still changed: the largest change of a pair's relative velocity in it
-  // (m/s), below 1e-9 when the sweeps stopped converged, else what they left unresolved.
+  // (m/s). Below 1e-9 when the sweeps stopped converged; otherwise a measure of what they left
+  // unresolved (with slow convergence, less than the error that is left). 0 without pairs.
   Real residual = 0.0;
 };
 
@@ -84,6 +87,9 @@ class Friction {
   void set_memory(Memory m) {
     if (m.key.size() != m.force.size())
       throw std::invalid_argument("Friction::set_memory: keys and forces of different lengths");
+    // The warm start merges its own sorted keys with these: they must ascend strictly.
+    if (std::adjacent_find(m.key.begin(), m.key.end(), std::greater_equal<>()) != m.key.end())
+      throw std::invalid_argument("Friction::set_memory: keys not in strictly ascending order");
     memory_ = std::move(m);
   }
 
@@ -97,8 +103,9 @@ class Friction {
   };
   std::vector<Pair> pairs_;
   // Per step, kept for their storage: the pairs' keys in ascending order with their place in
-  // pairs_ as built (and whether the lower id is j), the memory entry of each pair as built,
-  // the height order and each built pair's place in it.
+  // pairs_ as built (and whether the lower id is j); for each pair as built, its memory entry
+  // times 2 plus that flip (-1: none); the height order, each built pair's place in it, and
+  // the scratch that moves the pairs there.
   struct Keyed {
     std::uint64_t key;
     std::uint32_t pair;
@@ -106,9 +113,8 @@ class Friction {
   };
   std::vector<Keyed> keyed_;
   std::vector<std::int64_t> remembered_;
-  std::vector<std::pair<Real, size_t>> height_order_;
-  std::vector<size_t> place_;
-  std::vector<Pair> sorted_;
+  std::vector<std::pair<Real, std::uint32_t>> height_order_;
+  std::vector<std::uint32_t> place_, dest_;
   std::vector<Real> support_;  // S_i
   std::vector<Real> stress_;   // isotropic contact load of each particle, N/m^3
   Memory memory_;

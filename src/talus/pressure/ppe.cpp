@@ -66,6 +66,7 @@ void detect_free_surface(const ops::Support<D>& s, const std::vector<Kind>& kind
 
 template <int D>
 void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>& p) {
+  solved_ = false;  // (the preconditioner is the last system's until solve() prepares it)
   const auto& s = in.s;
   const auto& num = in.num;
   const Index n = static_cast<Index>(in.kind.size());
@@ -218,6 +219,7 @@ PpeReport PressureSolver<D>::solve(const PpeInput<D>& in, std::vector<Real>& p) 
   }
   track_multigrid(rep.solve, num.amg_setup_interval);
   rep.solve.iterations += spent;
+  solved_ = true;
   write_pressure(p);
   return rep;
 }
@@ -255,7 +257,7 @@ PpeReport PressureSolver<D>::resolve(const PpeInput<D>& in, const std::vector<Ve
     rep.solve.converged = true;
     return rep;
   }
-  if (du.size() != in.kind.size() || b_.size() != static_cast<size_t>(m))
+  if (!solved_ || du.size() != in.kind.size() || b_.size() != static_cast<size_t>(m))
     throw std::logic_error("PressureSolver::resolve: no matching solve() before");
   // b = -rhs: the source's divergence term grows by div(du)/dt.
   par::for_each(m, [&](Index r) { b_[r] -= source_divergence(in, du, particle_of_[r]) / in.dt; });

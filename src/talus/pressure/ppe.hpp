@@ -75,7 +75,8 @@ class PressureSolver {
   // pressure is clamped to 0; Dirichlet and dummy particles get 0.
   PpeReport solve(const PpeInput<D>& in, std::vector<Real>& p);
   // The first half of solve(): the unknowns, the matrix, the right-hand side and the warm start
-  // of this step (matrix(), rhs()), without the solve. For the micro benchmarks of the assembly.
+  // of this step (matrix(), rhs()), without the solve. For the micro benchmarks of the assembly;
+  // resolve() then needs a solve() first (it throws std::logic_error otherwise).
   void assemble(const PpeInput<D>& in, const std::vector<Real>& p);
 
   // After solve() with the same input but for the velocity: the solve again for the predicted
@@ -114,6 +115,7 @@ class PressureSolver {
   std::vector<Index> lower_;      // entries left of the diagonal in each row (AMG layout only)
   std::vector<Index> block_sum_;  // per-thread counts of the numbering and the row offsets
   config::Preconditioner pc_ = config::Preconditioner::Jacobi;  // of the last assemble()
+  bool solved_ = false;  // solve() has run on the system assemble() built last
   ConjugateGradient cg_;
   // Multigrid reuse (numerics.amg_setup_interval): the row of each particle in the hierarchy's
   // fine level (empty: none to reuse), the solves since its setup (1: built by the last), and

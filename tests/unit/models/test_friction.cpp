@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "../lattice.hpp"
@@ -125,9 +126,9 @@ TEST(Friction, ImpulseNeverReversesRelativeSliding) {
 // The report's residual is what the last sweep still changed. A solid sliding slowly on a wall
 // particle is stopped by the first sweep (its relative velocity changes by all of v0), so with one
 // sweep the residual is v0, and with two the second sweep changes nothing. On a tall jittered
-// column with random velocities the sweeps converge slowly (this one: 39 / 2.7 / 0.31 mm/s after
-// 2 / 20 / 200 sweeps, 1.7e-8 m/s only after 20 000), and the residual says so: above 1 mm/s
-// after 2 sweeps, and falling with the sweeps given.
+// column with random velocities the sweeps converge slowly (this one, with libstdc++'s random
+// distributions: 39 / 2.7 / 0.31 mm/s after 2 / 20 / 200 sweeps, 1.7e-8 m/s only after 20 000),
+// and the residual says so: above 1 mm/s after 2 sweeps, and falling with the sweeps given.
 TEST(Friction, ReportsWhatTheLastSweepStillChanged) {
   Pair2 p;
   const Vec<2> g(0.0, -9.81);
@@ -171,6 +172,103 @@ TEST(Friction, ReportsWhatTheLastSweepStillChanged) {
       EXPECT_LT(rep.residual, 0.5 * last);
     last = rep.residual;
   }
+}
+
+// The warm start's memory on many pairs, with particle ids in an order unrelated to the indices
+// and to the heights: the keys ascend strictly, each key's force is the impulse its own pair
+// gave (the velocity changes rebuilt from the memory alone match the pass's, within round-off:
+// a pair's force filed under another pair's key would not), and a friction object given that
+// memory (as a restart gives it) takes the next step bit for bit like the one that wrote it.
+TEST(Friction, WarmStartMemoryHoldsEachPairsImpulseAndRestoresBitForBit) {
+  Column c(6, 10);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> jit(-0.1, 0.1), vel(-0.02, 0.02);
+  for (size_t k = 0; k < c.x.size(); ++k)
+    if (c.kind[k] == Kind::Solid) c.x[k] += c.l0 * Vec<2>(jit(rng), jit(rng));
+  std::vector<std::int64_t> ids(c.x.size());
+  for (size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<std::int64_t>(k);
+  std::shuffle(ids.begin(), ids.end(), rng);
+  std::vector<Real> mu(c.x.size(), 0.6);
+  NeighborList nl;
+  NeighborSearch<2>().build(c.x, 0.021, nl);
+  auto par = params(config::Strip::Hat);
+  par.options.warm_start = true;
+  const Vec<2> g(0.0, -9.81);
+  const double dt = 1e-3;
+  std::vector<Real> ph;
+  models::Friction<2>::overburden(c.x, c.kind, c.rho, g, par, ph);
+  auto velocities = [&] {
+    std::vector<Vec<2>> u(c.x.size(), Vec<2>::Zero());
+    for (size_t k = 0; k < u.size(); ++k)
+      if (c.kind[k] == Kind::Solid) u[k] = Vec<2>(vel(rng), vel(rng));
+    return u;
+  };
+
+  models::Friction<2> f;
+  std::vector<Vec<2>> x = c.x, u = velocities();
+  const std::vector<Vec<2>> before = u;
+  const auto rep =
+      f.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, par, dt, x, u, nullptr, &ids);
+  const auto memory = f.memory();
+  ASSERT_EQ(memory.key.size(), static_cast<size_t>(rep.pairs));
+  ASSERT_GT(rep.pairs, 100);
+  for (size_t k = 1; k < memory.key.size(); ++k) EXPECT_LT(memory.key[k - 1], memory.key[k]);
+  // The velocity changes from the memory: the force acts on the lower id, its opposite on the
+  // other particle; walls do not move.
+  std::vector<Index> index_of(ids.size());
+  for (size_t k = 0; k < ids.size(); ++k)
+    index_of[static_cast<size_t>(ids[k])] = static_cast<Index>(k);
+  std::vector<Vec<2>> rebuilt(c.x.size(), Vec<2>::Zero());
+  for (size_t k = 0; k < memory.key.size(); ++k) {
+    const Index lo = index_of[memory.key[k] >> 32], hi = index_of[memory.key[k] & 0xffffffffULL];
+    rebuilt[lo] += memory.force[k] * dt;
+    rebuilt[hi] -= memory.force[k] * dt;
+  }
+  double largest = 0.0, err = 0.0;
+  for (size_t k = 0; k < u.size(); ++k) {
+    if (c.kind[k] != Kind::Solid) continue;
+    const Vec<2> du = u[k] - before[k];
+    largest = std::max(largest, du.norm());
+    err = std::max(err, (du - rebuilt[k] / c.rho[k]).norm());
+  }
+  ASSERT_GT(largest, 1e-3);
+  EXPECT_LT(err, 1e-12 * largest + 1e-15);
+
+  // The next step, by the object that wrote the memory and by a fresh one given it.
+  const std::vector<Vec<2>> next = velocities();
+  std::vector<Vec<2>> x1 = c.x, u1 = next, x2 = c.x, u2 = next;
+  f.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, par, dt, x1, u1, nullptr, &ids);
+  models::Friction<2> restored;
+  restored.set_memory(memory);
+  restored.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, par, dt, x2, u2, nullptr, &ids);
+  for (size_t k = 0; k < u1.size(); ++k) {
+    EXPECT_EQ(u1[k][0], u2[k][0]) << k;
+    EXPECT_EQ(u1[k][1], u2[k][1]) << k;
+  }
+  EXPECT_EQ(f.memory().key, restored.memory().key);
+
+  // The same step again from its own memory: the sweeps start where the last pass ended, so
+  // the first sweep changes far less than a cold first sweep does (a warm start with the
+  // remembered forces turned round would undo them).
+  {
+    auto one = par;
+    one.options.iterations = 1;
+    models::Friction<2> again, cold;
+    again.set_memory(memory);
+    std::vector<Vec<2>> xa = c.x, ua = before, xc = c.x, uc = before;
+    const auto warm_rep =
+        again.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, one, dt, xa, ua, nullptr, &ids);
+    const auto cold_rep =
+        cold.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, one, dt, xc, uc, nullptr, &ids);
+    std::cout << "first sweep from the memory " << warm_rep.residual << " m/s, cold "
+              << cold_rep.residual << " m/s, after 20 sweeps " << rep.residual << " m/s\n";
+    EXPECT_LT(warm_rep.residual, 0.1 * cold_rep.residual);
+  }
+
+  // A memory whose keys do not ascend is refused.
+  auto shuffled = memory;
+  std::swap(shuffled.key[0], shuffled.key[1]);
+  EXPECT_THROW(restored.set_memory(shuffled), std::invalid_argument);
 }
 
 // A pair with no normal load (no gravity, inertia part off) gets no friction.

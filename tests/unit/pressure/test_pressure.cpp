@@ -267,6 +267,32 @@ TEST(PressureSolver, ResolveWithAVelocityIncrementEqualsAFreshSolve) {
   }
 }
 
+// assemble() builds a system without solving it: its matrix and right-hand side are solve()'s
+// (bit for bit), and resolve() after it, with a preconditioner of no system or of an older one,
+// throws instead of solving with it.
+TEST(PressureSolver, AssembleBuildsSolvesSystemAndResolveNeedsASolve) {
+  Block<2> b(12);
+  BlockInputs in(b);
+  const Index n = in.n;
+  std::vector<Vec<2>> du(static_cast<size_t>(n), Vec<2>(1e-3, 0.0));
+  for (Index i = 0; i < n; ++i) in.u[i] = Vec<2>(0.0, -9.81e-3);
+  config::Numerics num;
+  const Real dt = 1e-3;
+  const pressure::PpeInput<2> input{b.support(), in.kind, in.u, in.rho, in.nd,
+                                    in.nd,       in.dir,  num,  dt};
+  std::vector<Real> p(static_cast<size_t>(n), 0.0);
+  pressure::PressureSolver<2> built, solved;
+  built.assemble(input, p);
+  EXPECT_THROW(built.resolve(input, du, p), std::logic_error);
+  ASSERT_TRUE(solved.solve(input, p).solve.converged);
+  EXPECT_EQ(built.matrix().col, solved.matrix().col);
+  EXPECT_EQ(built.matrix().val, solved.matrix().val);
+  EXPECT_EQ(built.rhs(), solved.rhs());
+  EXPECT_NO_THROW(solved.resolve(input, du, p));
+  solved.assemble(input, p);  // a new system: its preconditioner is not built yet
+  EXPECT_THROW(solved.resolve(input, du, p), std::logic_error);
+}
+
 // The rows named for a failed pressure solve: the largest |b - A x|, largest first, ties by row,
 // a NaN row first, never more than asked for (nor than there are rows).
 TEST(ConjugateGradient, LargestResidualRowsRanksRowsByAbsoluteResidual) {
