@@ -47,9 +47,33 @@ CsvSeries::CsvSeries(std::string path, std::vector<std::string> columns, bool ap
   }
   const size_t eol = text.find('\n');
   const std::string_view existing(text.data(), eol == std::string::npos ? text.size() : eol);
-  if (existing != std::string_view(head).substr(0, head.size() - 1))
-    throw IoError("cannot append to '" + path_ + "': its header \"" + std::string(existing) +
-                  "\" differs from \"" + head.substr(0, head.size() - 1) + "\"");
+  const std::string_view wanted = std::string_view(head).substr(0, head.size() - 1);
+  if (existing != wanted) {
+    // A series written with fewer columns (a run of an older version, restarted by this one):
+    // when its columns are the first of these, its rows get nan in the columns it lacked.
+    const bool prefix = eol != std::string::npos && wanted.size() > existing.size() &&
+                        wanted.substr(0, existing.size()) == existing &&
+                        wanted[existing.size()] == ',';
+    if (!prefix)
+      throw IoError("cannot append to '" + path_ + "': its header \"" + std::string(existing) +
+                    "\" differs from \"" + std::string(wanted) + "\"");
+    size_t missing = 0;
+    for (const char ch : wanted.substr(existing.size())) missing += ch == ',';
+    std::string pad;
+    for (size_t k = 0; k < missing; ++k) pad += ",nan";
+    std::string out = head;
+    size_t pos = eol + 1;
+    while (pos < text.size()) {
+      const size_t end = text.find('\n', pos);
+      if (end == std::string::npos) break;  // a partial last row is dropped
+      out.append(text, pos, end - pos);
+      out += pad;
+      out += '\n';
+      pos = end + 1;
+    }
+    write_file_atomic(path_, out);
+    return;
+  }
   if (text.back() != '\n') {
     // A row cut short by a crash: drop it so the next row starts on its own line.
     text.resize(text.rfind('\n') + 1);

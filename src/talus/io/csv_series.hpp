@@ -11,9 +11,10 @@ class CsvSeries {
   // `columns` is the header; the first must be "time_s" and the others carry their unit in the
   // name ("front_x_m"). Names must be unique and free of ',', '"' and line breaks
   // (std::logic_error otherwise). Without `append`, the file is (re)created with the header.
-  // With `append` (restart), an existing non-empty file must have exactly this header
-  // (IoError otherwise) and a trailing partial row is dropped; a missing or empty file gets
-  // the header. I/O failures throw IoError.
+  // With `append` (restart), an existing non-empty file must have exactly this header, or the
+  // first of these columns only (a series of an older version: it is rewritten with this header
+  // and nan in the columns its rows lack); IoError otherwise. A trailing partial row is dropped;
+  // a missing or empty file gets the header. I/O failures throw IoError.
   CsvSeries(std::string path, std::vector<std::string> columns, bool append = false);
 
   // Appends one row; values.size() must equal the number of columns (std::logic_error).

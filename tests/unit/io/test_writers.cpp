@@ -522,6 +522,24 @@ TEST_F(Csv, AppendContinuesAfterRestartAndChecksHeader) {
   EXPECT_THROW(CsvSeries("/nonexistent/dir/series.csv", {"time_s"}), IoError);
 }
 
+// A restart by a version that writes more columns: a series whose header is the first of the
+// new columns is continued, its rows padded with nan (a partial last row dropped); a header
+// that only shares a prefix of a name, or has columns the new one lacks, is refused.
+TEST_F(Csv, AppendToASeriesOfFewerColumnsPadsItsRows) {
+  const std::string p = path("series.csv");
+  write_file_atomic(p, "time_s,x_m\n0,1\n0.1,2\n0.2,");
+  {
+    CsvSeries s(p, {"time_s", "x_m", "y_m", "z_m"}, true);
+    EXPECT_EQ(slurp(p), "time_s,x_m,y_m,z_m\n0,1,nan,nan\n0.1,2,nan,nan\n");
+    s.row({0.2, 3.0, 4.0, 5.0});
+  }
+  EXPECT_EQ(lines_of(slurp(p)).back(), "0.2,3,4,5");
+  write_file_atomic(p, "time_s,x\n0,1\n");
+  EXPECT_THROW(CsvSeries(p, {"time_s", "x_m", "y_m"}, true), IoError);
+  write_file_atomic(p, "time_s,x_m,w_m\n0,1,2\n");
+  EXPECT_THROW(CsvSeries(p, {"time_s", "x_m"}, true), IoError);
+}
+
 // ---------------------------------------------------------------------------------------------
 TEST(JsonDump, EscapesQuotesNewlinesAndControlCharacters) {
   EXPECT_EQ(json_quote("say \"hi\"\nback\\slash\ttab\r\x01"),
