@@ -28,6 +28,18 @@ struct Column {
       }
     rho.assign(x.size(), 1500.0);
   }
+  // Moves every solid particle by a random offset of up to amp l0 along each axis.
+  void jitter(std::mt19937& rng, double amp) {
+    std::uniform_real_distribution<double> jit(-amp, amp);
+    for (size_t k = 0; k < x.size(); ++k)
+      if (kind[k] == Kind::Solid) x[k] += l0 * Vec<2>(jit(rng), jit(rng));
+  }
+  // Particle ids 0, 1, ... in index order.
+  std::vector<std::int64_t> ids() const {
+    std::vector<std::int64_t> id(x.size());
+    for (size_t k = 0; k < id.size(); ++k) id[k] = static_cast<std::int64_t>(k);
+    return id;
+  }
 };
 models::FrictionParams params(config::Strip strip) {
   models::FrictionParams p;
@@ -147,9 +159,8 @@ TEST(Friction, ReportsWhatTheLastSweepStillChanged) {
 
   Column c(6, 30);
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jit(-0.1, 0.1), vel(-0.05, 0.05);
-  for (size_t k = 0; k < c.x.size(); ++k)
-    if (c.kind[k] == Kind::Solid) c.x[k] += c.l0 * Vec<2>(jit(rng), jit(rng));
+  c.jitter(rng, 0.1);
+  std::uniform_real_distribution<double> vel(-0.05, 0.05);
   std::vector<Vec<2>> u0(c.x.size(), Vec<2>::Zero());
   for (size_t k = 0; k < u0.size(); ++k)
     if (c.kind[k] == Kind::Solid) u0[k] = Vec<2>(vel(rng), vel(rng));
@@ -182,11 +193,9 @@ TEST(Friction, ReportsWhatTheLastSweepStillChanged) {
 TEST(Friction, WarmStartMemoryHoldsEachPairsImpulseAndRestoresBitForBit) {
   Column c(6, 10);
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> jit(-0.1, 0.1), vel(-0.02, 0.02);
-  for (size_t k = 0; k < c.x.size(); ++k)
-    if (c.kind[k] == Kind::Solid) c.x[k] += c.l0 * Vec<2>(jit(rng), jit(rng));
-  std::vector<std::int64_t> ids(c.x.size());
-  for (size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<std::int64_t>(k);
+  c.jitter(rng, 0.1);
+  std::uniform_real_distribution<double> vel(-0.02, 0.02);
+  std::vector<std::int64_t> ids = c.ids();
   std::shuffle(ids.begin(), ids.end(), rng);
   std::vector<Real> mu(c.x.size(), 0.6);
   NeighborList nl;
@@ -341,11 +350,9 @@ TEST(Friction, WarmStartKeysPairsByIdAndKeepsTheStaticLimit) {
 TEST(Friction, NeverRaisesTheKineticEnergyEvenWarmStarted) {
   Column c(8, 6);
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> jit(-0.15, 0.15), vel(-0.5, 0.5);
-  for (size_t k = 0; k < c.x.size(); ++k)
-    if (c.kind[k] == Kind::Solid) c.x[k] += c.l0 * Vec<2>(jit(rng), jit(rng));
-  std::vector<std::int64_t> ids(c.x.size());
-  for (size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<std::int64_t>(k);
+  c.jitter(rng, 0.15);
+  std::uniform_real_distribution<double> vel(-0.5, 0.5);
+  const std::vector<std::int64_t> ids = c.ids();
   std::vector<Real> mu(c.x.size(), 0.6);
   NeighborList nl;
   NeighborSearch<2> s;
