@@ -51,25 +51,6 @@ void neighbor_build(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * ps.size());
 }
 
-template <int D>
-void number_density(benchmark::State& st) {
-  const auto c = dam_break(D, static_cast<int>(st.range(0)), config::Kind::Fluid);
-  const auto ps = geometry::build_particles<D>(c);
-  NeighborSearch<D> s;
-  NeighborList nl;
-  s.build(ps.x, 2.1 * c.l0, nl);
-  const auto ref = kernel::lattice_reference<D>(c.l0, 2.1 * c.l0);
-  const ops::Support<D> sup{ps.x, nl, 4.41 * c.l0 * c.l0, ref.n0, ref.lambda};
-  std::vector<Real> n(static_cast<size_t>(ps.size()));
-  for (auto _ : st) {
-    for (Index i = 0; i < ps.size(); ++i)
-      n[i] = ops::number_density(sup, i, [](Index) { return true; });
-    benchmark::DoNotOptimize(n.data());
-  }
-  st.counters["N"] = ps.size();
-  st.SetItemsProcessed(st.iterations() * ps.size());
-}
-
 // A scaled dam break's particles and neighbour list, with the fields the operators read: a
 // hydrostatic pressure and a shear velocity (both smooth, so every pair does its arithmetic).
 template <int D>
@@ -101,6 +82,20 @@ struct Lattice {
     return ops::Support<D>{ps.x, nl, re * re, ref.n0, ref.lambda};
   }
 };
+
+template <int D>
+void number_density(benchmark::State& st) {
+  const Lattice<D> l(static_cast<int>(st.range(0)), config::Kind::Fluid);
+  const auto sup = l.support();
+  std::vector<Real> n(static_cast<size_t>(l.ps.size()));
+  for (auto _ : st) {
+    for (Index i = 0; i < l.ps.size(); ++i)
+      n[i] = ops::number_density(sup, i, [](Index) { return true; });
+    benchmark::DoNotOptimize(n.data());
+  }
+  st.counters["N"] = l.ps.size();
+  st.SetItemsProcessed(st.iterations() * l.ps.size());
+}
 
 // One MPS operator over the fluid particles (as a step evaluates them; walls lend their
 // support): 0 the gradient of the pressure correction as the corrector takes it (corrected, the
