@@ -20,6 +20,20 @@ void append_shortest(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
+// f(row) for each complete row of a series' text after its header line, in order (a partial
+// last row, without its line break, is left out).
+template <class F>
+void for_each_row(const std::string& text, F&& f) {
+  size_t pos = text.find('\n');
+  pos = pos == std::string::npos ? text.size() : pos + 1;  // skip the header
+  while (pos < text.size()) {
+    const size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) break;
+    f(std::string_view(text.data() + pos, eol - pos));
+    pos = eol + 1;
+  }
+}
+
 }  // namespace
 
 CsvSeries::CsvSeries(std::string path, std::vector<std::string> columns, bool append)
@@ -62,15 +76,11 @@ CsvSeries::CsvSeries(std::string path, std::vector<std::string> columns, bool ap
     std::string pad;
     for (size_t k = 0; k < missing; ++k) pad += ",nan";
     std::string out = head;
-    size_t pos = eol + 1;
-    while (pos < text.size()) {
-      const size_t end = text.find('\n', pos);
-      if (end == std::string::npos) break;  // a partial last row is dropped
-      out.append(text, pos, end - pos);
+    for_each_row(text, [&](std::string_view line) {  // (a partial last row is dropped)
+      out.append(line);
       out += pad;
       out += '\n';
-      pos = end + 1;
-    }
+    });
     write_file_atomic(path_, out);
     return;
   }
@@ -108,12 +118,7 @@ void CsvSeries::row(const std::vector<double>& values) {
 void CsvSeries::truncate_after(double time) {
   const std::string text = read_file(path_);
   std::string out = header();
-  size_t pos = text.find('\n');
-  pos = pos == std::string::npos ? text.size() : pos + 1;  // skip the header
-  while (pos < text.size()) {
-    size_t eol = text.find('\n', pos);
-    if (eol == std::string::npos) break;  // partial last row
-    const std::string_view line(text.data() + pos, eol - pos);
+  for_each_row(text, [&](std::string_view line) {
     double t = 0.0;
     const auto r = std::from_chars(line.data(), line.data() + line.size(), t);
     if (r.ec != std::errc())
@@ -122,8 +127,7 @@ void CsvSeries::truncate_after(double time) {
       out.append(line);
       out += '\n';
     }
-    pos = eol + 1;
-  }
+  });
   write_file_atomic(path_, out);
 }
 
