@@ -1,7 +1,13 @@
 #pragma once
-// The one place where OpenMP appears. Loops are over particle indices; every reduction is
+// The one place where threads are started. Loops are over particle indices; every reduction is
 // computed per-thread in a fixed static partition and combined in thread order, so results are
 // reproducible for a given thread count.
+//
+// The threads are Talus's own (a persistent pool, parallel.cpp), not OpenMP's regions: on this
+// project's virtual machines an OpenMP parallel region cost about 4 us and a barrier 2 us, against
+// about 1 us and 0.7 us for the pool, and the paper-size cases run about a hundred loops a step.
+// OpenMP's settings are kept: the thread count is OMP_NUM_THREADS (or set_threads, or --threads)
+// within OMP_THREAD_LIMIT, and OMP_WAIT_POLICY chooses how an idle thread waits (parallel.cpp).
 #include <algorithm>
 #include <exception>
 #include <vector>
@@ -13,26 +19,17 @@
 
 namespace talus::par {
 
-// Loops shorter than this run on the calling thread: a parallel region costs microseconds, and
-// on a loaded machine a spinning OpenMP thread that has lost its core costs milliseconds.
-inline constexpr Index kParallelMin = 8192;
+// Loops shorter than this run on the calling thread: starting the pool's threads for a loop costs
+// about a microsecond, and on a loaded machine a thread that has lost its core costs milliseconds.
+inline constexpr Index kParallelMin = 1024;
 
-// The threads a parallel region may get: OMP_NUM_THREADS (or set_threads), within the thread
-// limit (OMP_THREAD_LIMIT).
+// The threads a loop may get: OMP_NUM_THREADS (or set_threads), within the thread limit
+// (OMP_THREAD_LIMIT).
 inline int max_threads() {
 #ifdef _OPENMP
   return std::max(1, std::min(omp_get_max_threads(), omp_get_thread_limit()));
 #else
   return 1;
-#endif
-}
-
-// Whether the runtime may give a parallel region fewer threads than asked for (OMP_DYNAMIC).
-inline bool dynamic_teams() {
-#ifdef _OPENMP
-  return omp_get_dynamic() != 0;
-#else
-  return false;
 #endif
 }
 
@@ -44,17 +41,47 @@ inline void set_threads(int n) {
 #endif
 }
 
-// body(i) for i in [0, n), static schedule.
-// A short loop does not enter the OpenMP runtime at all (a parallel region with a false `if`
-// clause still costs a call into it, which shows at a few thousand particles).
+namespace detail {
+// The team a loop asking for nt threads gets: nt, or 1 inside a run (a loop within a loop runs on
+// the thread that meets it, as a nested OpenMP region would).
+int team(int nt);
+// Runs fn(ctx, t) for t in [0, nt) at once, t = 0 on the calling thread and the others on the
+// pool's threads, and returns when every one has returned, rethrowing the first exception (by
+// order of arrival). nt must be team(nt) and at least 2.
+void run(int nt, void (*fn)(void*, int), void* ctx);
+// Waits until every thread of the current run has called it (the run's barrier).
+void barrier();
+
+template <class F>
+void run(int nt, F& f) {
+  run(
+      nt, [](void* c, int t) { (*static_cast<F*>(c))(t); }, &f);
+}
+}  // namespace detail
+
+// The contiguous block [b, e) of [0, n) that block t of nt covers (the static partition of
+// for_each, reduce and blocks).
+inline void block_range(Index n, int t, int nt, Index& b, Index& e) {
+  const Index chunk = (n + nt - 1) / nt;
+  b = std::min<Index>(n, chunk * t);
+  e = std::min<Index>(n, b + chunk);
+}
+
+// body(i) for i in [0, n), static schedule (one contiguous block of i per thread).
+// A short loop runs on the calling thread: starting the pool's threads costs about a microsecond.
 template <class F>
 void for_each(Index n, F&& body) {
-  if (n < kParallelMin) {
+  const int nt = n < kParallelMin ? 1 : detail::team(max_threads());
+  if (nt <= 1) {
     for (Index i = 0; i < n; ++i) body(i);
     return;
   }
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) body(i);
+  auto part = [&](int t) {
+    Index b = 0, e = 0;
+    block_range(n, t, nt, b, e);
+    for (Index i = b; i < e; ++i) body(i);
+  };
+  detail::run(nt, part);
 }
 
 // The number of blocks `blocks` cuts [0, n) into: one below the parallel threshold.
@@ -69,24 +96,14 @@ inline int team_for_work(size_t work) {
   return work >= 4 * static_cast<size_t>(kParallelMin) ? max_threads() : 1;
 }
 
-// The contiguous block [b, e) of [0, n) that block t of nt covers (the static partition of
-// reduce, and of blocks below).
-inline void block_range(Index n, int t, int nt, Index& b, Index& e) {
-  const Index chunk = (n + nt - 1) / nt;
-  b = std::min<Index>(n, chunk * t);
-  e = std::min<Index>(n, b + chunk);
-}
-
 // One block of a `blocks` loop: rows [b, e), block t of count (the team that runs the loop).
 struct Block {
   int t = 0, count = 1;
   Index b = 0, e = 0;
   // Waits for every block of the loop (between phases that read each other's blocks); nothing
-  // with a single block, so a serial loop never enters the OpenMP runtime.
+  // with a single block.
   void sync() const {
-    if (count > 1) {
-#pragma omp barrier
-    }
+    if (count > 1) detail::barrier();
   }
 };
 
@@ -106,39 +123,26 @@ T sum_before(const Block& blk, std::vector<T>& shared, T value) {
 
 // body(Block) once for each contiguous block of [0, n), block t on thread t of a team of at most
 // nt threads (block_count(n) when nt is not given: one block below the parallel threshold, run on
-// the calling thread without the OpenMP runtime); returns the number of blocks, the team's size,
-// which the runtime may make smaller than nt. For loops whose rows depend on each other within a
+// the calling thread without the pool); returns the number of blocks, the team's size, which is
+// 1 inside another loop. For loops whose rows depend on each other within a
 // block (Gauss-Seidel sweeps), whose result then depends on the thread count and is the serial
 // one on one thread; and, with nt, for loops whose rows are too few for the threshold but heavy.
-// An exception thrown by body is rethrown after the region (the first one, by thread order of
+// An exception thrown by body is rethrown after the loop (the first one, by thread order of
 // arrival); a body that throws must not call sync().
 template <class F>
 int blocks(Index n, F&& body, int nt) {
+  nt = nt <= 1 ? 1 : detail::team(nt);
   if (nt <= 1) {
     body(Block{0, 1, Index{0}, n});
     return 1;
   }
-  int team = 1;
-  std::exception_ptr error;
-#pragma omp parallel num_threads(nt)
-  {
-#ifdef _OPENMP
-    const int t = omp_get_thread_num(), nth = omp_get_num_threads();
-#else
-    const int t = 0, nth = 1;
-#endif
-    if (t == 0) team = nth;
-    Block blk{t, nth, 0, 0};
-    block_range(n, t, nth, blk.b, blk.e);
-    try {
-      body(blk);
-    } catch (...) {
-#pragma omp critical(talus_par_blocks_error)
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
-  return team;
+  auto part = [&](int t) {
+    Block blk{t, nt, 0, 0};
+    block_range(n, t, nt, blk.b, blk.e);
+    body(blk);
+  };
+  detail::run(nt, part);
+  return nt;
 }
 template <class F>
 int blocks(Index n, F&& body) {
@@ -149,27 +153,21 @@ int blocks(Index n, F&& body) {
 // order. combine(a, b) must be associative.
 template <class T, class F, class C>
 T reduce(Index n, T init, F&& value, C&& combine) {
-  const int nt = n >= kParallelMin ? max_threads() : 1;
-  if (nt == 1) {  // the same arithmetic as one block below, without the runtime or the vector
+  const int nt = n < kParallelMin ? 1 : detail::team(max_threads());
+  if (nt == 1) {  // the same arithmetic as one block below, without the threads or the vector
     T acc = init;
     for (Index i = 0; i < n; ++i) acc = combine(acc, value(i));
     return combine(init, acc);
   }
   std::vector<T> part(static_cast<size_t>(nt), init);
-#pragma omp parallel num_threads(nt)
-  {
-#ifdef _OPENMP
-    const int t = omp_get_thread_num();
-    const int nth = omp_get_num_threads();
-#else
-    const int t = 0, nth = 1;
-#endif
-    const Index chunk = (n + nth - 1) / nth;
-    const Index b = std::min<Index>(n, chunk * t), e = std::min<Index>(n, b + chunk);
+  auto one = [&](int t) {
+    Index b = 0, e = 0;
+    block_range(n, t, nt, b, e);
     T acc = init;
     for (Index i = b; i < e; ++i) acc = combine(acc, value(i));
     part[static_cast<size_t>(t)] = acc;
-  }
+  };
+  detail::run(nt, one);
   T acc = init;
   for (const T& p : part) acc = combine(acc, p);
   return acc;

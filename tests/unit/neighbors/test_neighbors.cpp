@@ -74,7 +74,7 @@ TEST(NeighborSearch, TwoThreadsBuildTheOneThreadListAboveTheParallelThreshold) {
   NeighborList one;
   s1.build(x, radius, one);
   par::set_threads(2);
-  const bool two_threads = par::max_threads() >= 2 && !par::dynamic_teams();
+  const bool two_threads = par::max_threads() >= 2;
   NeighborSearch<3> s2;
   NeighborList two;
   s2.build(x, radius, two);
@@ -103,7 +103,7 @@ TEST(NeighborSearch, AnyTeamBuildsTheOneThreadListAsTheListGrowsAndShrinks) {
   const int before = par::max_threads();
   for (const int team : {2, 3}) {
     par::set_threads(team);
-    if (par::max_threads() < team || par::dynamic_teams()) continue;
+    if (par::max_threads() < team) continue;
     NeighborSearch<2> many;
     NeighborList got;
     for (const Real radius : {0.02, 0.035, 0.015, 0.04}) {

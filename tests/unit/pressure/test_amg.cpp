@@ -247,10 +247,9 @@ TEST(Amg, TwoThreadsBuildTheSameHierarchyAndKeepTheCycleSymmetric) {
   ASSERT_GE(a.n, par::kParallelMin);
   const int before = par::max_threads();
   par::set_threads(2);
-  if (par::max_threads() < 2 || par::dynamic_teams()) {
+  if (par::max_threads() < 2) {
     par::set_threads(before);
-    GTEST_SKIP() << "no second thread for sure (built without OpenMP, a thread limit, or "
-                    "OMP_DYNAMIC)";
+    GTEST_SKIP() << "no second thread (built without OpenMP, or a thread limit)";
   }
   const auto u = random_vector(a.n, 1), v = random_vector(a.n, 2);
   const auto b = random_vector(a.n, 3);
@@ -361,7 +360,7 @@ TEST(Amg, GalerkinProductEqualsTheDenseTripleProductOnAnyThreadCount) {
   }
 
   par::set_threads(2);
-  if (par::max_threads() < 2 || par::dynamic_teams()) {
+  if (par::max_threads() < 2) {
     par::set_threads(before);
     GTEST_SKIP() << "no second thread for sure: the two-thread product is not checked";
   }

@@ -1,0 +1,191 @@
+// The thread pool behind talus::par (parallel.hpp).
+//
+// The pool's threads stay alive between loops. A loop is published by bumping a generation
+// counter; each thread waits for the next generation, runs its part and counts itself done; the
+// calling thread runs part 0 and waits for the count. How a waiting thread waits follows
+// OMP_WAIT_POLICY, as OpenMP's own threads would:
+//   - unset: it spins for about 0.1 ms, then sleeps in the kernel (std::atomic::wait, a futex)
+//     until it is woken, so that a step's loops (microseconds apart) find the threads awake and
+//     an idle program, or one that has lost its cores to other processes, does not burn them;
+//   - `active`: it spins until there is work (the lowest latency on a machine of one's own);
+//   - `passive`: it sleeps at once (the least CPU time on a shared machine).
+#include "talus/core/parallel.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cstdint>
+#include <cstdlib>
+#include <mutex>
+#include <string>
+#include <thread>
+
+namespace talus::par::detail {
+
+namespace {
+
+enum class WaitPolicy { spin_then_sleep, active, passive };
+
+WaitPolicy wait_policy_from_env() {
+  const char* v = std::getenv("OMP_WAIT_POLICY");
+  if (v == nullptr) return WaitPolicy::spin_then_sleep;
+  std::string s(v);
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (s == "active") return WaitPolicy::active;
+  if (s == "passive") return WaitPolicy::passive;
+  return WaitPolicy::spin_then_sleep;
+}
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+// Spins of cpu_relax() before a waiting thread sleeps: about 0.1 ms (a pause is 10-40 ns).
+constexpr int kSpins = 1 << 13;
+
+// Waits until a holds a value other than old and returns it. A thread that goes to sleep counts
+// itself in sleepers first, so that the writer, which changes a before it reads sleepers
+// (both sequentially consistent), either sees the sleeper and wakes it or is seen by it.
+template <class T>
+T await_change(const std::atomic<T>& a, T old, std::atomic<int>& sleepers, WaitPolicy policy) {
+  if (policy != WaitPolicy::passive) {
+    for (int i = 0; policy == WaitPolicy::active || i < kSpins; ++i) {
+      const T v = a.load(std::memory_order_acquire);
+      if (v != old) return v;
+      cpu_relax();
+    }
+  }
+  sleepers.fetch_add(1, std::memory_order_seq_cst);
+  T v;
+  while ((v = a.load(std::memory_order_seq_cst)) == old) a.wait(old, std::memory_order_seq_cst);
+  sleepers.fetch_sub(1, std::memory_order_seq_cst);
+  return v;
+}
+
+// Adds `by` to a and wakes whoever sleeps on it.
+template <class T>
+void bump(std::atomic<T>& a, T by, std::atomic<int>& sleepers) {
+  a.fetch_add(by, std::memory_order_seq_cst);
+  if (sleepers.load(std::memory_order_seq_cst) > 0) a.notify_all();
+}
+
+thread_local bool t_in_run = false;
+
+class Pool {
+ public:
+  static Pool& instance() {
+    static Pool pool;
+    return pool;
+  }
+
+  Pool(const Pool&) = delete;
+  Pool& operator=(const Pool&) = delete;
+
+  ~Pool() {
+    const std::lock_guard<std::mutex> lock(run_mutex_);
+    stop_ = true;
+    bump(gen_, 1u, gen_sleepers_);
+    for (std::thread& t : threads_) t.join();
+  }
+
+  void run(int nt, void (*fn)(void*, int), void* ctx) {
+    const std::lock_guard<std::mutex> lock(run_mutex_);
+    grow(nt - 1);
+    fn_ = fn;
+    ctx_ = ctx;
+    nt_ = nt;
+    error_ = nullptr;
+    done_.store(0, std::memory_order_relaxed);
+    bump(gen_, 1u, gen_sleepers_);  // publishes the fields above to the threads
+    part(0);
+    // Every thread of the pool counts itself done, those outside the team at once.
+    const int all = static_cast<int>(threads_.size());
+    int d = done_.load(std::memory_order_acquire);
+    while (d != all) d = await_change(done_, d, done_sleepers_, policy_);
+    if (error_) {
+      std::exception_ptr e = error_;
+      error_ = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+
+  void barrier() {
+    const std::uint32_t g = bar_gen_.load(std::memory_order_acquire);
+    if (bar_count_.fetch_add(1, std::memory_order_acq_rel) == nt_ - 1) {
+      bar_count_.store(0, std::memory_order_relaxed);
+      bump(bar_gen_, 1u, bar_sleepers_);
+    } else {
+      await_change(bar_gen_, g, bar_sleepers_, policy_);
+    }
+  }
+
+ private:
+  Pool() : policy_(wait_policy_from_env()) {}
+
+  void grow(int workers) {
+    const std::uint32_t seen = gen_.load(std::memory_order_relaxed);
+    while (static_cast<int>(threads_.size()) < workers) {
+      const int w = static_cast<int>(threads_.size()) + 1;
+      threads_.emplace_back([this, w, seen] { work(w, seen); });
+    }
+  }
+
+  void part(int t) {
+    t_in_run = true;
+    try {
+      fn_(ctx_, t);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(error_mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+    t_in_run = false;
+  }
+
+  void work(int w, std::uint32_t seen) {
+    for (;;) {
+      seen = await_change(gen_, seen, gen_sleepers_, policy_);
+      if (stop_) return;
+      if (w < nt_) part(w);
+      bump(done_, 1, done_sleepers_);
+    }
+  }
+
+  const WaitPolicy policy_;
+  std::mutex run_mutex_;  // one loop at a time, whichever thread starts it
+  std::vector<std::thread> threads_;
+  // The current loop: written by the calling thread before it bumps gen_, read after it.
+  void (*fn_)(void*, int) = nullptr;
+  void* ctx_ = nullptr;
+  int nt_ = 0;
+  bool stop_ = false;
+  std::mutex error_mutex_;
+  std::exception_ptr error_;
+  // Each counter on its own cache line: the threads spin on them.
+  alignas(64) std::atomic<std::uint32_t> gen_{0};
+  alignas(64) std::atomic<int> gen_sleepers_{0};
+  alignas(64) std::atomic<int> done_{0};
+  alignas(64) std::atomic<int> done_sleepers_{0};
+  alignas(64) std::atomic<int> bar_count_{0};
+  alignas(64) std::atomic<std::uint32_t> bar_gen_{0};
+  alignas(64) std::atomic<int> bar_sleepers_{0};
+};
+
+}  // namespace
+
+int team(int nt) {
+  return t_in_run ? 1 : std::max(1, nt);
+}
+
+void run(int nt, void (*fn)(void*, int), void* ctx) {
+  Pool::instance().run(nt, fn, ctx);
+}
+
+void barrier() {
+  Pool::instance().barrier();
+}
+
+}  // namespace talus::par::detail
