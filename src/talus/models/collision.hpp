@@ -26,10 +26,12 @@ struct Collision {
     std::vector<Vec<D>> du;
     std::vector<std::uint8_t> hit;
   };
-  // Returns the number of particles whose velocity was changed.
+  // Acts on the particles of `moving` (the fluid and solid ones, listed as for the viscosity);
+  // returns the number of particles whose velocity was changed.
   static Index apply(const NeighborList& nl, const std::vector<config::Kind>& kind,
-                     const std::vector<Real>& rho, Real l0, const CollisionParams& par, Real dt,
-                     std::vector<Vec<D>>& x, std::vector<Vec<D>>& u, Scratch& ws);
+                     const std::vector<Index>& moving, const std::vector<Real>& rho, Real l0,
+                     const CollisionParams& par, Real dt, std::vector<Vec<D>>& x,
+                     std::vector<Vec<D>>& u, Scratch& ws);
 };
 
 }  // namespace talus::models

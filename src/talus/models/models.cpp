@@ -8,11 +8,11 @@ using config::Kind;
 
 template <int D>
 void Viscosity<D>::add(const ops::Support<D>& s, const std::vector<Kind>& kind,
-                       const std::vector<Vec<D>>& u, const std::vector<Real>& nu, Real nu_stab,
-                       std::vector<Vec<D>>& acc) {
+                       const std::vector<Index>& moving, const std::vector<Vec<D>>& u,
+                       const std::vector<Real>& nu, Real nu_stab, std::vector<Vec<D>>& acc) {
   const Real a = 2.0 * D / (s.lambda * s.n0);
-  par::for_each(static_cast<Index>(u.size()), [&](Index i) {
-    if (kind[i] != Kind::Fluid && kind[i] != Kind::Solid) return;
+  par::for_each(static_cast<Index>(moving.size()), [&](Index m) {
+    const Index i = moving[static_cast<size_t>(m)];
     if (nu[i] <= 0.0 && nu_stab <= 0.0) return;
     Vec<D> all = Vec<D>::Zero(), mov = Vec<D>::Zero();
     for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
@@ -27,35 +27,37 @@ void Viscosity<D>::add(const ops::Support<D>& s, const std::vector<Kind>& kind,
 
 template <int D>
 Index Collision<D>::apply(const NeighborList& nl, const std::vector<Kind>& kind,
-                          const std::vector<Real>& rho, Real l0, const CollisionParams& par,
-                          Real dt, std::vector<Vec<D>>& x, std::vector<Vec<D>>& u, Scratch& ws) {
-  const Index n = static_cast<Index>(u.size());
+                          const std::vector<Index>& moving, const std::vector<Real>& rho, Real l0,
+                          const CollisionParams& par, Real dt, std::vector<Vec<D>>& x,
+                          std::vector<Vec<D>>& u, Scratch& ws) {
+  const Index m = static_cast<Index>(moving.size());
   const Real d2 = par.distance * par.distance * l0 * l0;
-  ws.du.resize(static_cast<size_t>(n));  // every entry written below
-  ws.hit.resize(static_cast<size_t>(n));
-  par::for_each(n, [&](Index i) {
+  ws.du.resize(static_cast<size_t>(m));  // entry k for particle moving[k], every one written
+  ws.hit.resize(static_cast<size_t>(m));
+  par::for_each(m, [&](Index q) {
+    const Index i = moving[static_cast<size_t>(q)];
     Vec<D> du = Vec<D>::Zero();
     std::uint8_t hit = 0;
-    if (kind[i] == Kind::Fluid || kind[i] == Kind::Solid)
-      for (Index k = nl.begin(i); k < nl.end(i); ++k) {
-        if (nl.r2[k] >= d2) continue;
-        const Index j = nl.index[k];
-        const Vec<D> nrm = (x[j] - x[i]) / std::sqrt(nl.r2[k]);
-        const Real vn = (u[i] - u[j]).dot(nrm);
-        if (vn <= 0.0) continue;  // separating
-        const bool j_fixed = kind[j] == Kind::Wall || kind[j] == Kind::Dummy;
-        const Real share = j_fixed ? 1.0 : rho[j] / (rho[i] + rho[j]);
-        du -= (1.0 + par.restitution) * share * vn * nrm;
-        hit = 1;
-      }
-    ws.du[static_cast<size_t>(i)] = du;
-    ws.hit[static_cast<size_t>(i)] = hit;
+    for (Index k = nl.begin(i); k < nl.end(i); ++k) {
+      if (nl.r2[k] >= d2) continue;
+      const Index j = nl.index[k];
+      const Vec<D> nrm = (x[j] - x[i]) / std::sqrt(nl.r2[k]);
+      const Real vn = (u[i] - u[j]).dot(nrm);
+      if (vn <= 0.0) continue;  // separating
+      const bool j_fixed = kind[j] == Kind::Wall || kind[j] == Kind::Dummy;
+      const Real share = j_fixed ? 1.0 : rho[j] / (rho[i] + rho[j]);
+      du -= (1.0 + par.restitution) * share * vn * nrm;
+      hit = 1;
+    }
+    ws.du[static_cast<size_t>(q)] = du;
+    ws.hit[static_cast<size_t>(q)] = hit;
   });
   // Applied once every velocity has been read (a count of 0/1 summed in floating point is exact).
-  const Real changed = par::sum(n, [&](Index i) {
-    if (!ws.hit[static_cast<size_t>(i)]) return 0.0;
-    u[i] += ws.du[static_cast<size_t>(i)];
-    x[i] += dt * ws.du[static_cast<size_t>(i)];
+  const Real changed = par::sum(m, [&](Index q) {
+    if (!ws.hit[static_cast<size_t>(q)]) return 0.0;
+    const Index i = moving[static_cast<size_t>(q)];
+    u[i] += ws.du[static_cast<size_t>(q)];
+    x[i] += dt * ws.du[static_cast<size_t>(q)];
     return 1.0;
   });
   return static_cast<Index>(changed);

@@ -16,9 +16,12 @@ namespace talus::models {
 template <int D>
 struct Viscosity {
   static constexpr const char* name = "viscosity (MPS Laplacian)";
+  // Adds the acceleration to acc[i] for each i of `moving` (the fluid and solid particles: the
+  // others get none; a list rather than a test of every particle's kind, so that the threads'
+  // blocks hold equal shares of the work).
   static void add(const ops::Support<D>& s, const std::vector<config::Kind>& kind,
-                  const std::vector<Vec<D>>& u, const std::vector<Real>& nu, Real nu_stab,
-                  std::vector<Vec<D>>& acc);
+                  const std::vector<Index>& moving, const std::vector<Vec<D>>& u,
+                  const std::vector<Real>& nu, Real nu_stab, std::vector<Vec<D>>& acc);
 };
 
 }  // namespace talus::models

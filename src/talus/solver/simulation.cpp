@@ -239,8 +239,7 @@ void Simulation<D>::solve_pressure(StepReport& rep, Real dt, const std::vector<V
   const bool corrected = num.gradient == config::Gradient::Corrected;
   auto uses_pressure = [&](Index j) { return ps_.kind[j] != Kind::Dummy; };
   zero(acc_, n);
-  par::for_each(static_cast<Index>(moving_.size()), [&](Index k) {
-    const Index i = moving_[static_cast<size_t>(k)];
+  for_each_moving([&](Index i) {
     Real pmin = ps_.p[i];
     for (Index k = nl_.begin(i); k < nl_.end(i); ++k) {
       const Index j = nl_.index[k];
@@ -294,20 +293,20 @@ StepReport Simulation<D>::advance(Real until) {
 
   // 2. Explicit accelerations: gravity and viscosity.
   zero(acc_, n);
-  models::Viscosity<D>::add(s, ps_.kind, ps_.u, nu_, case_cfg_.numerics.stabilising_viscosity,
-                            acc_);
+  models::Viscosity<D>::add(s, ps_.kind, moving_, ps_.u, nu_,
+                            case_cfg_.numerics.stabilising_viscosity, acc_);
   // 3. Predictor u* = u + dt a, x* = x + dt u* (moving particles only; gates move with their
   // prescribed velocity).
   set_gate_velocities();
-  par::for_each(n, [&](Index i) {
-    if (!is_moving(ps_.kind[i])) {
-      if (!gate_of_id_.empty() && gate_of_id_[static_cast<size_t>(ps_.id[i])] >= 0)
-        ps_.x[i] += dt * ps_.u[i];
-      return;
-    }
+  for_each_moving([&](Index i) {
     ps_.u[i] += dt * (acc_[i] + gravity_);
     ps_.x[i] += dt * ps_.u[i];
   });
+  if (!gate_of_id_.empty())
+    par::for_each(n, [&](Index i) {
+      if (!is_moving(ps_.kind[i]) && gate_of_id_[static_cast<size_t>(ps_.id[i])] >= 0)
+        ps_.x[i] += dt * ps_.u[i];
+    });
   times_.explicit_forces += since(t0);
 
   check_finite("the predictor (gravity and viscosity)");
@@ -320,7 +319,7 @@ StepReport Simulation<D>::advance(Real until) {
   // 4. Collisions.
   t0 = Clock::now();
   rep.collisions =
-      models::Collision<D>::apply(nl_, ps_.kind, rho_, case_cfg_.l0,
+      models::Collision<D>::apply(nl_, ps_.kind, moving_, rho_, case_cfg_.l0,
                                   models::CollisionParams{num.collision_distance, num.restitution},
                                   dt, ps_.x, ps_.u, collision_ws_);
   times_.collision += since(t0);
@@ -351,8 +350,7 @@ StepReport Simulation<D>::advance(Real until) {
     pressure_acc_ = acc_;
   else
     pressure_acc_.clear();
-  par::for_each(n, [&](Index i) {
-    if (!is_moving(ps_.kind[i])) return;
+  for_each_moving([&](Index i) {
     const Vec<D> du = dt * acc_[i];
     ps_.u[i] += du;
     ps_.x[i] += dt * du;
@@ -375,8 +373,7 @@ StepReport Simulation<D>::advance(Real until) {
     solve_pressure(rep, dt, &f);
     rep.ppe_residual = std::max(rep.ppe_residual, first_residual);
     t0 = Clock::now();
-    par::for_each(n, [&](Index i) {
-      if (!is_moving(ps_.kind[i])) return;
+    for_each_moving([&](Index i) {
       const Vec<D> du = f[i] + dt * acc_[i];
       ps_.u[i] = u_star[i] + du;
       ps_.x[i] = x_star[i] + dt * du;
@@ -390,9 +387,8 @@ StepReport Simulation<D>::advance(Real until) {
   t0 = Clock::now();
   time_ = reaches_until ? until : time_ + dt;  // (equal steps add up to until only to round-off)
   ++steps_;
-  const Real vmax = std::sqrt(par::max(n, [&](Index i) -> Real {
-    if (!is_moving(ps_.kind[i])) return 0.0;
-    return ps_.u[i].squaredNorm();
+  const Real vmax = std::sqrt(par::max(static_cast<Index>(moving_.size()), [&](Index k) -> Real {
+    return ps_.u[moving_[static_cast<size_t>(k)]].squaredNorm();
   }));
   rep.max_solid_speed = std::sqrt(par::max(n, [&](Index i) -> Real {
     return ps_.kind[i] == Kind::Solid ? ps_.u[i].squaredNorm() : 0.0;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "talus/config/case.hpp"
+#include "talus/core/parallel.hpp"
 #include "talus/kernel/weight.hpp"
 #include "talus/models/collision.hpp"
 #include "talus/models/friction.hpp"
@@ -133,6 +134,11 @@ class Simulation {
   // this list so that the threads' static shares hold equal numbers of moving particles (a tank
   // is built before its contents, so an equal share of all indices can be nearly all walls).
   std::vector<Index> moving_;
+  template <class F>
+  void for_each_moving(F&& body) const {
+    par::for_each(static_cast<Index>(moving_.size()),
+                  [&](Index k) { body(moving_[static_cast<size_t>(k)]); });
+  }
   std::vector<Vec<D>> u_prev_, accel_prev_, pressure_acc_;
   models::Friction<D> friction_;
   bool has_solids_ = false;
