@@ -298,16 +298,52 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   // and downwards (symmetric Gauss-Seidel): what the floor holds reaches the top of a pile within
   // one sweep, and what the top carries reaches the floor within the next, whatever the depth.
   const bool by_height = par.options.ordering == config::FrictionOrdering::Height;
+  // On threads (from kParallelPairs pairs), the pairs are split into lateral strips, one per
+  // thread, cut at quantiles of the pairs' lateral midpoints: a pair whose two particles lie in
+  // one strip belongs to it, one that straddles a cut to the boundary group (a few per cent of
+  // the pairs). The strips touch no particle in common, so the threads sweep them at once, each
+  // in height order, and thread 0 then sweeps the boundary pairs; a downward sweep runs the same
+  // order backwards. This is Gauss-Seidel in another order than one thread's, so the result
+  // depends on the thread count (as the pressure solve's does).
+  const int nt = pairs_.size() >= static_cast<size_t>(kParallelPairs) ? par::max_threads() : 1;
+  group_.assign(pairs_.size(), 0);
+  group_start_.assign(static_cast<size_t>(nt) + 2, 0);
+  if (nt > 1) {
+    const Vec<D> side_axis = frame<D>(gravity)[0];
+    std::vector<Real> mid(pairs_.size());
+    for (size_t q = 0; q < pairs_.size(); ++q)
+      mid[q] = 0.5 * (x[pairs_[q].i] + x[pairs_[q].j]).dot(side_axis);
+    std::vector<Real> cuts(static_cast<size_t>(nt) - 1);
+    for (int t = 1; t < nt; ++t) {
+      auto at = mid.begin() + static_cast<std::ptrdiff_t>(pairs_.size() * t / nt);
+      std::nth_element(mid.begin(), at, mid.end());
+      cuts[static_cast<size_t>(t) - 1] = *at;
+    }
+    std::sort(cuts.begin(), cuts.end());
+    auto strip = [&](Index i) {
+      return static_cast<int>(std::upper_bound(cuts.begin(), cuts.end(), x[i].dot(side_axis)) -
+                              cuts.begin());
+    };
+    for (size_t q = 0; q < pairs_.size(); ++q) {
+      const int a = strip(pairs_[q].i), b = strip(pairs_[q].j);
+      group_[q] = a == b ? a : nt;
+    }
+  }
+  for (const int g : group_) ++group_start_[static_cast<size_t>(g) + 1];
+  for (size_t g = 1; g < group_start_.size(); ++g) group_start_[g] += group_start_[g - 1];
   // place_[q]: where pair q of the built order now is.
   place_.resize(pairs_.size());
-  if (by_height) {
-    // Sorted by (height, place as built): the heights and places side by side, not looked up
-    // through an index array.
+  if (by_height || nt > 1) {
+    // Sorted by (group, height, place as built): the heights and places side by side, not
+    // looked up through an index array.
     height_order_.resize(pairs_.size());
     for (size_t k = 0; k < pairs_.size(); ++k)
-      height_order_[k] = {std::min(x[pairs_[k].i].dot(up), x[pairs_[k].j].dot(up)),
-                          static_cast<std::uint32_t>(k)};
-    std::sort(height_order_.begin(), height_order_.end(), [](const auto& a, const auto& b) {
+      height_order_[k] = {
+          by_height ? std::min(x[pairs_[k].i].dot(up), x[pairs_[k].j].dot(up)) : Real{0},
+          static_cast<std::uint32_t>(k)};
+    std::sort(height_order_.begin(), height_order_.end(), [&](const auto& a, const auto& b) {
+      const int ga = group_[a.second], gb = group_[b.second];
+      if (ga != gb) return ga < gb;
       return a.first != b.first ? a.first < b.first : a.second < b.second;
     });
     for (size_t k = 0; k < pairs_.size(); ++k)
@@ -324,30 +360,72 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   } else {
     for (size_t k = 0; k < place_.size(); ++k) place_[k] = static_cast<std::uint32_t>(k);
   }
-  auto sweeps = [&] {
-    for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
-      // Largest squared velocity change of this sweep, (m/s)^2; squared norms, so that a pair
-      // takes a square root only when its impulse is clamped.
-      Real change2 = 0.0;
-      const bool down = by_height && sweep % 2 == 1;
-      for (size_t q = 0; q < pairs_.size(); ++q) {
-        auto& p = pairs_[down ? pairs_.size() - 1 - q : q];
-        const Vec<D> rel = v[p.j] - v[p.i];
-        const Vec<D> vt = rel - rel.dot(p.n) * p.n;  // relative tangential velocity of j wrt i
-        const Real m = p.inv_mi + p.inv_mj;
-        // Impulse on i that would stop the sliding: i speeds up along vt, j slows down.
-        Vec<D> jn = p.J + vt / m;
-        const Real len2 = jn.squaredNorm();
-        if (len2 > p.jmax * p.jmax) jn *= p.jmax / std::sqrt(len2);
-        const Vec<D> dj = jn - p.J;
-        p.J = jn;
-        v[p.i] += p.inv_mi * dj;
-        v[p.j] -= p.inv_mj * dj;
-        change2 = std::max(change2, dj.squaredNorm() * (m * m));
-      }
-      rep.residual = std::sqrt(change2);
-      if (change2 < 1e-18) break;  // converged: below 1 nm/s
+  // One pass over the pairs [b, e), forwards or backwards; returns the largest squared velocity
+  // change, (m/s)^2 (squared norms, so that a pair takes a square root only when its impulse
+  // is clamped).
+  auto pass = [&](size_t b, size_t e, bool down) {
+    Real change2 = 0.0;
+    for (size_t q = b; q < e; ++q) {
+      auto& p = pairs_[down ? e - 1 - (q - b) : q];
+      const Vec<D> rel = v[p.j] - v[p.i];
+      const Vec<D> vt = rel - rel.dot(p.n) * p.n;  // relative tangential velocity of j wrt i
+      const Real m = p.inv_mi + p.inv_mj;
+      // Impulse on i that would stop the sliding: i speeds up along vt, j slows down.
+      Vec<D> jn = p.J + vt / m;
+      const Real len2 = jn.squaredNorm();
+      if (len2 > p.jmax * p.jmax) jn *= p.jmax / std::sqrt(len2);
+      const Vec<D> dj = jn - p.J;
+      p.J = jn;
+      v[p.i] += p.inv_mi * dj;
+      v[p.j] -= p.inv_mj * dj;
+      change2 = std::max(change2, dj.squaredNorm() * (m * m));
     }
+    return change2;
+  };
+  const Real converged2 = 1e-18;  // every change below 1 nm/s
+  // One thread sweeps the groups in their order (strips, then the boundary; backwards down).
+  auto serial = [&] {
+    for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
+      const Real change2 = pass(0, pairs_.size(), by_height && sweep % 2 == 1);
+      rep.residual = std::sqrt(change2);
+      if (change2 < converged2) break;
+    }
+  };
+  auto sweeps = [&] {
+    if (nt == 1) return serial();
+    // Each thread's largest change of a sweep, in two rows by the sweep's parity: a thread that
+    // starts the next sweep does not overwrite what a slower one is still reading.
+    change_.assign(2 * static_cast<size_t>(nt), 0.0);
+    const auto boundary_b = static_cast<size_t>(group_start_[static_cast<size_t>(nt)]);
+    const auto boundary_e = static_cast<size_t>(group_start_[static_cast<size_t>(nt) + 1]);
+    par::blocks(
+        nt,
+        [&](const par::Block& blk) {
+          if (blk.count == 1) return serial();  // (inside another loop: a team of one)
+          const auto t = static_cast<size_t>(blk.t);
+          const auto sb = static_cast<size_t>(group_start_[t]);
+          const auto se = static_cast<size_t>(group_start_[t + 1]);
+          for (int sweep = 0; sweep < par.options.iterations; ++sweep) {
+            const bool down = by_height && sweep % 2 == 1;
+            Real c = 0.0;
+            if (!down) {
+              c = pass(sb, se, false);
+              blk.sync();
+              if (t == 0) c = std::max(c, pass(boundary_b, boundary_e, false));
+            } else {
+              if (t == 0) c = pass(boundary_b, boundary_e, true);
+              blk.sync();
+              c = std::max(c, pass(sb, se, true));
+            }
+            Real* row = change_.data() + static_cast<size_t>(sweep % 2) * static_cast<size_t>(nt);
+            row[t] = c;
+            blk.sync();
+            const Real all = *std::max_element(row, row + nt);
+            if (t == 0) rep.residual = std::sqrt(all);
+            if (all < converged2) break;
+          }
+        },
+        nt);
   };
   // Kinetic energy (per unit volume, times 2) of the solids: friction must not raise it.
   auto energy = [&](const std::vector<Vec<D>>& w) {

@@ -56,6 +56,8 @@ template <int D>
 class Friction {
  public:
   static constexpr const char* name = "friction (Kim, Yu & Ahn 2018)";
+  // From this many pairs the sweeps run on threads (par::max_threads()), in lateral strips.
+  static constexpr Index kParallelPairs = 2048;
 
   // p_h of every solid and wall particle (N/m^3: rho g times the number of solids above it in
   // the strip), O(N log N): particles are sorted by height and swept top-down over a lateral
@@ -115,6 +117,11 @@ class Friction {
   std::vector<std::int64_t> remembered_;
   std::vector<std::pair<Real, std::uint32_t>> height_order_;
   std::vector<std::uint32_t> place_, dest_;
+  // The threads' lateral strip of each pair (the thread count: the boundary group), where each
+  // group starts in the sweep order, and the threads' largest changes in a sweep.
+  std::vector<int> group_;
+  std::vector<Index> group_start_;
+  std::vector<Real> change_;
   std::vector<Real> support_;  // S_i
   std::vector<Real> stress_;   // isotropic contact load of each particle, N/m^3
   Memory memory_;

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "../lattice.hpp"
+#include "talus/core/parallel.hpp"
 #include "talus/models/friction.hpp"
 
 using namespace talus;
@@ -381,4 +382,74 @@ TEST(Friction, NeverRaisesTheKineticEnergyEvenWarmStarted) {
     EXPECT_LE(energy(u), before * (1 + 1e-12)) << "step " << step;
   }
   std::cout << "cold restarts: " << restarts << " of 19 warm-started passes\n";
+}
+
+// From Friction::kParallelPairs pairs the sweeps run on threads, in lateral strips with the
+// pairs across a cut swept after them. On a wide jittered block with random velocities, on two
+// threads: the strips and the boundary were all used (the result differs from one thread's);
+// the pass removes kinetic energy, as on one thread; the residual falls with the sweeps as on
+// one thread; and with enough sweeps to converge (1e-7 m/s), both thread counts reach the same
+// velocities within 1e-5 m/s (Gauss-Seidel in another order, converging to the same answer).
+TEST(Friction, SweepsOnTwoThreadsInStripsConvergeToTheOneThreadAnswer) {
+  Column c(96, 8);
+  std::mt19937 rng(11);
+  c.jitter(rng, 0.1);
+  std::uniform_real_distribution<double> vel(-0.05, 0.05);
+  std::vector<Vec<2>> u0(c.x.size(), Vec<2>::Zero());
+  for (size_t k = 0; k < u0.size(); ++k)
+    if (c.kind[k] == Kind::Solid) u0[k] = Vec<2>(vel(rng), vel(rng));
+  std::vector<Real> mu(c.x.size(), 0.6);
+  const Vec<2> g(0.0, -9.81);
+  NeighborList nl;
+  NeighborSearch<2>().build(c.x, 0.021, nl);
+  std::vector<Real> ph;
+  models::Friction<2>::overburden(c.x, c.kind, c.rho, g, params(config::Strip::Hat), ph);
+  auto energy = [&](const std::vector<Vec<2>>& u) {
+    double e = 0.0;
+    for (size_t k = 0; k < u.size(); ++k)
+      if (c.kind[k] == Kind::Solid) e += c.rho[k] * u[k].squaredNorm();
+    return e;
+  };
+  auto run = [&](int threads, int sweeps, models::FrictionReport& rep) {
+    const int before = par::max_threads();
+    par::set_threads(threads);
+    auto par = params(config::Strip::Hat);
+    par.options.iterations = sweeps;
+    models::Friction<2> f;
+    std::vector<Vec<2>> x = c.x, u = u0;
+    rep = f.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, par, 1e-3, x, u);
+    par::set_threads(before);
+    return u;
+  };
+  {
+    const int before = par::max_threads();
+    par::set_threads(2);
+    const bool two = par::max_threads() >= 2;
+    par::set_threads(before);
+    if (!two) GTEST_SKIP() << "no second thread (a thread limit)";
+  }
+  models::FrictionReport r1, r2;
+  const auto u1 = run(1, 20, r1);
+  const auto u2 = run(2, 20, r2);
+  ASSERT_GE(r1.pairs, models::Friction<2>::kParallelPairs);
+  std::cout << r1.pairs << " pairs\n";
+  EXPECT_NE(u1, u2) << "two threads swept in the one-thread order";
+  EXPECT_LT(energy(u2), energy(u0));
+  EXPECT_GT(r2.residual, 1e-4);  // 20 sweeps are far from converged, on either thread count
+  double last = r2.residual;
+  for (const int sweeps : {200, 2000}) {
+    run(2, sweeps, r2);
+    EXPECT_LT(r2.residual, 0.5 * last) << sweeps << " sweeps";
+    last = r2.residual;
+  }
+  const auto c1 = run(1, 40000, r1);
+  const auto c2 = run(2, 40000, r2);
+  std::cout << "converged residual: 1 thread " << r1.residual << ", 2 threads " << r2.residual
+            << " m/s\n";
+  ASSERT_LT(r1.residual, 1e-7);
+  ASSERT_LT(r2.residual, 1e-7);
+  double worst = 0.0;
+  for (size_t k = 0; k < c1.size(); ++k) worst = std::max(worst, (c1[k] - c2[k]).norm());
+  std::cout << "largest velocity difference, converged: " << worst << " m/s\n";
+  EXPECT_LT(worst, 1e-5);
 }
