@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <map>
 
+#include "talus/core/parallel.hpp"
 #include "talus/geometry/build.hpp"
 #include "talus/models/friction.hpp"
 #include "talus/neighbors/neighbor_list.hpp"
@@ -309,8 +310,39 @@ void overburden(benchmark::State& st) {
   st.counters["N"] = ps.size();
   st.SetItemsProcessed(st.iterations() * ps.size());
 }
+
+// The cost of the thread pool (core/parallel.cpp): one loop over 3 138 values (the paper cases'
+// particle count) on range(0) threads, and a loop whose blocks meet at 16 barriers (range(1) = 1;
+// the barrier's cost is (that time - the loop's) / 16). Wall time: the other threads' work is
+// not in the calling thread's CPU time.
+void pool(benchmark::State& st) {
+  const int before = par::max_threads();
+  par::set_threads(static_cast<int>(st.range(0)));
+  const bool barriers = st.range(1) == 1;
+  std::vector<Real> a(3138, 1.0);
+  const auto n = static_cast<Index>(a.size());
+  auto loop = [&] {
+    if (!barriers) {
+      par::for_each(n, [&](Index i) { a[i] = a[i] * 1.0000001 + 1e-9; });
+      return;
+    }
+    par::blocks(n, [&](const par::Block& blk) {
+      for (int k = 0; k < 16; ++k) {
+        for (Index i = blk.b; i < blk.e; ++i) a[i] = a[i] * 1.0000001 + 1e-9;
+        blk.sync();
+      }
+    });
+  };
+  loop();  // starts the pool's threads
+  for (auto _ : st) loop();
+  benchmark::DoNotOptimize(a.data());
+  st.counters["threads"] = par::max_threads();
+  par::set_threads(before);
+}
 }  // namespace
 
+// Arguments: threads, barriers (0/1).
+BENCHMARK(pool)->ArgsProduct({{1, 2}, {0, 1}})->UseRealTime()->Unit(benchmark::kMicrosecond);
 // 2D s = 1 .. 24: 3.1e3 .. 1.1e6 particles; 3D s = 1 .. 4: 1.4e4 .. 3.0e5.
 BENCHMARK(neighbor_build<2>)
     ->Arg(1)

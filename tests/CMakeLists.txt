@@ -4,8 +4,8 @@ file(GLOB_RECURSE unit_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*
 add_executable(talus_unit_tests ${unit_srcs})
 target_link_libraries(talus_unit_tests PRIVATE talus_app GTest::gtest_main)
 target_compile_definitions(talus_unit_tests PRIVATE TALUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# One OpenMP thread per test process: ctest runs tests side by side, and spinning OpenMP
-# threads on an oversubscribed machine slow everything down many times over.
+# One thread per test process: ctest runs tests side by side, and threads that wait on each
+# other's descheduled threads on an oversubscribed machine slow everything down many times over.
 set(TALUS_TEST_ENV "OMP_NUM_THREADS=1")
 gtest_discover_tests(talus_unit_tests PROPERTIES LABELS unit ENVIRONMENT ${TALUS_TEST_ENV}
                      DISCOVERY_TIMEOUT 60)

@@ -180,6 +180,14 @@ int team(int nt) {
   return t_in_run ? 1 : std::max(1, nt);
 }
 
+bool one_thread() {
+  return t_in_run;
+}
+
+void set_one_thread(bool on) {
+  t_in_run = on;
+}
+
 void run(int nt, void (*fn)(void*, int), void* ctx) {
   Pool::instance().run(nt, fn, ctx);
 }

@@ -52,12 +52,33 @@ void run(int nt, void (*fn)(void*, int), void* ctx);
 // Waits until every thread of the current run has called it (the run's barrier).
 void barrier();
 
+// Whether loops run on the calling thread only (inside a run, or a OneThread scope).
+bool one_thread();
+void set_one_thread(bool on);
+
 template <class F>
 void run(int nt, F& f) {
   run(
       nt, [](void* c, int t) { (*static_cast<F*>(c))(t); }, &f);
 }
 }  // namespace detail
+
+// While it lives (and `on`), every loop the calling thread starts runs on that thread alone: for a
+// phase whose heavy part is serial (the triangular sweeps of an incomplete-Cholesky solve), where
+// vectors split between the threads' caches would have to cross between the cores at every
+// serial pass.
+class OneThread {
+ public:
+  explicit OneThread(bool on) : was_(detail::one_thread()) {
+    if (on) detail::set_one_thread(true);
+  }
+  ~OneThread() { detail::set_one_thread(was_); }
+  OneThread(const OneThread&) = delete;
+  OneThread& operator=(const OneThread&) = delete;
+
+ private:
+  bool was_;
+};
 
 // The contiguous block [b, e) of [0, n) that block t of nt covers (the static partition of
 // for_each, reduce and blocks).

@@ -282,6 +282,11 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
   }
   // Auto without the particle kinds (a direct caller): by the matrix size, 2D threshold.
   const auto pc = config::resolve_preconditioner(opt.preconditioner, a.n, 2);
+  // The incomplete-Cholesky sweeps are serial: the rest of the iteration on the same thread too
+  // (paper/solid1 on two threads: the PPE took 1.47 ms a step on one thread, 1.66-1.68 with the
+  // vector updates on threads).
+  const par::OneThread serial(pc == config::Preconditioner::IncompleteCholesky ||
+                              pc == config::Preconditioner::ModifiedIncompleteCholesky);
   if (!opt.prepared || !ready_) {
     if (pc == config::Preconditioner::Amg && opt.amg_reuse && !opt.prepared) {
       rep.multigrid = amg_.reuse(a, *opt.amg_reuse) ? SolveReport::Multigrid::Reused

@@ -137,3 +137,33 @@ TEST(Parallel, ALoopWithinALoopRunsOnTheThreadThatMeetsIt) {
 
 }  // namespace
 }  // namespace talus
+
+namespace talus {
+namespace {
+TEST(Parallel, OneThreadScopeKeepsLoopsOnTheCallingThreadUntilItEnds) {
+  const Threads threads(2);
+  const Index n = 4 * par::kParallelMin;
+  auto threads_used = [&] {
+    std::vector<std::thread::id> who(static_cast<size_t>(n));
+    par::for_each(n, [&](Index i) { who[static_cast<size_t>(i)] = std::this_thread::get_id(); });
+    return who.front() == who.back() ? 1 : 2;
+  };
+  EXPECT_EQ(threads_used(), 2);
+  {
+    const par::OneThread one(true);
+    EXPECT_EQ(threads_used(), 1);
+    EXPECT_EQ(par::blocks(n, [](const par::Block& blk) { blk.sync(); }), 1);
+    {
+      const par::OneThread inner(false);  // off: leaves the outer scope's setting alone
+      EXPECT_EQ(threads_used(), 1);
+    }
+    EXPECT_EQ(threads_used(), 1);
+  }
+  EXPECT_EQ(threads_used(), 2);
+  {
+    const par::OneThread off(false);
+    EXPECT_EQ(threads_used(), 2);
+  }
+}
+}  // namespace
+}  // namespace talus
