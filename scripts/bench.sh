@@ -166,23 +166,27 @@ MD
   echo "## Paper solid cases (issue 5)"
   echo
   echo "cases/paper/solid1.yaml and solid2.yaml run as shipped (adaptive dt; they stop once settled,"
-  echo "else at the end time of 4 s), 1 thread, one run each; shares of the summed phase times."
+  echo "else at the end time of 4 s), on 1 and 2 threads, one run each; shares of the summed phase times."
+  echo "The two thread counts are two members of the collapse's ensemble (the sums and the friction's"
+  echo "sweep order differ), so their step counts differ: compare ms/step."
   echo
-  echo "| case | particles | steps | end (s) | status | wall s | ms/step | friction share | overburden share | PPE share | neighbours share |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| case | threads | particles | steps | end (s) | status | wall s | ms/step | friction share | overburden share | PPE share | neighbours share |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   for c in solid1 solid2; do
-    OMP_NUM_THREADS=1 "$talus" run "cases/paper/$c.yaml" --out "$out/$c" --force -q
-    $py - "$c" "$out/$c/run.json" <<'PY'
+    for t in 1 2; do
+      OMP_NUM_THREADS=$t "$talus" run "cases/paper/$c.yaml" --out "$out/$c-$t" --force -q
+      $py - "$c" "$t" "$out/$c-$t/run.json" <<'PY'
 import json, sys
-r = json.load(open(sys.argv[2]))
+r = json.load(open(sys.argv[3]))
 p = r["phase_times_s"]
 tot = sum(p.values())
 n = sum(r["particles"][k] for k in ("fluid", "solid", "wall", "dummy"))
 share = lambda k: f"{100 * p.get(k, 0) / tot:.0f} %"
-print(f"| {sys.argv[1]} | {n} | {r['steps']} | {r['end_time_s']:.2f} | {r['status']} | "
+print(f"| {sys.argv[1]} | {sys.argv[2]} | {n} | {r['steps']} | {r['end_time_s']:.2f} | {r['status']} | "
       f"{r['wall_time_s']:.1f} | {r['ms_per_step']:.2f} | {share('friction')} | {share('overburden')} | "
       f"{share('ppe_assemble_solve')} | {share('neighbors')} |")
 PY
+    done
   done
   # Whole-case throughput against resolution, thread scaling, peak memory, the 1e6-particle 3D
   # dam break. A few steps from the initial state give the per-step cost at the finer
@@ -294,6 +298,8 @@ PY
   echo "Scaled dam break: the paper's column and tank at l0 = 5 mm / s in 2D (10 mm / s in 3D); the"
   echo "first argument is s. whole_step: s, solids (0/1), preconditioner; ppe_setup and ppe_setup_solve:"
   echo "s, preconditioner (0 jacobi, 1 incomplete-cholesky, 2 amg, 3 modified-incomplete-cholesky)."
+  echo "pool: the thread pool's cost, on the threads its first argument names (wall time): one loop"
+  echo "over 3 138 values, or (second argument 1) one whose blocks meet at 16 barriers."
   echo
   echo '```'
   grep -v '^\*\*\*WARNING' "$out/bench.txt"
