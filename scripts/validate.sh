@@ -5,6 +5,10 @@ set -euo pipefail
 talus=${1:-build/talus}
 out=${2:-results/validate}
 py=/usr/bin/python3
+# One thread, as the verification tests and the tables of docs/validation.md: on another thread
+# count the sums and the friction's sweeps run in another order, and a chaotic run (a collapse)
+# is then another member of its ensemble (docs/solid-model.md, session 20).
+export OMP_NUM_THREADS=1
 mkdir -p "$out"
 # Front and height against Martin & Moyce: the first 0.4 s, finely sampled ...
 "$talus" run cases/paper/fluid2.yaml --out "$out/fluid2" --force --end-time 0.4 --output-interval 0.005

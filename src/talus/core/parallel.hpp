@@ -43,7 +43,7 @@ inline void set_threads(int n) {
 
 namespace detail {
 // The team a loop asking for nt threads gets: nt, or 1 inside a run (a loop within a loop runs on
-// the thread that meets it, as a nested OpenMP region would).
+// the thread that meets it, as a nested OpenMP region would) and inside a OneThread scope.
 int team(int nt);
 // Runs fn(ctx, t) for t in [0, nt) at once, t = 0 on the calling thread and the others on the
 // pool's threads, and returns when every one has returned, rethrowing the first exception (by
@@ -52,7 +52,7 @@ void run(int nt, void (*fn)(void*, int), void* ctx);
 // Waits until every thread of the current run has called it (the run's barrier).
 void barrier();
 
-// Whether loops run on the calling thread only (inside a run, or a OneThread scope).
+// Whether the calling thread's loops run on it alone (inside a run, or a OneThread scope).
 bool one_thread();
 void set_one_thread(bool on);
 
