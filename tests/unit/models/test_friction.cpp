@@ -35,6 +35,22 @@ struct Column {
     for (size_t k = 0; k < x.size(); ++k)
       if (kind[k] == Kind::Solid) x[k] += l0 * Vec<2>(jit(rng), jit(rng));
   }
+  // A velocity for each solid particle, uniform in [-amp, amp] along each axis (x then y, in
+  // index order); zero for the walls.
+  std::vector<Vec<2>> random_velocities(std::mt19937& rng, double amp) const {
+    std::uniform_real_distribution<double> vel(-amp, amp);
+    std::vector<Vec<2>> u(x.size(), Vec<2>::Zero());
+    for (size_t k = 0; k < u.size(); ++k)
+      if (kind[k] == Kind::Solid) u[k] = Vec<2>(vel(rng), vel(rng));
+    return u;
+  }
+  // Twice the solids' kinetic energy per unit volume, sum of rho u^2.
+  double energy(const std::vector<Vec<2>>& u) const {
+    double e = 0.0;
+    for (size_t k = 0; k < u.size(); ++k)
+      if (kind[k] == Kind::Solid) e += rho[k] * u[k].squaredNorm();
+    return e;
+  }
   // Particle ids 0, 1, ... in index order.
   std::vector<std::int64_t> ids() const {
     std::vector<std::int64_t> id(x.size());
@@ -161,10 +177,7 @@ TEST(Friction, ReportsWhatTheLastSweepStillChanged) {
   Column c(6, 30);
   std::mt19937 rng(3);
   c.jitter(rng, 0.1);
-  std::uniform_real_distribution<double> vel(-0.05, 0.05);
-  std::vector<Vec<2>> u0(c.x.size(), Vec<2>::Zero());
-  for (size_t k = 0; k < u0.size(); ++k)
-    if (c.kind[k] == Kind::Solid) u0[k] = Vec<2>(vel(rng), vel(rng));
+  const std::vector<Vec<2>> u0 = c.random_velocities(rng, 0.05);
   std::vector<Real> mu(c.x.size(), 0.6);
   NeighborList nl;
   NeighborSearch<2>().build(c.x, 0.021, nl);
@@ -364,22 +377,16 @@ TEST(Friction, NeverRaisesTheKineticEnergyEvenWarmStarted) {
   std::vector<Real> ph;
   models::Friction<2>::overburden(c.x, c.kind, c.rho, g, par, ph);
   models::Friction<2> f;
-  auto energy = [&](const std::vector<Vec<2>>& u) {
-    double e = 0.0;
-    for (size_t k = 0; k < u.size(); ++k)
-      if (c.kind[k] == Kind::Solid) e += c.rho[k] * u[k].squaredNorm();
-    return e;
-  };
   int restarts = 0;
   for (int step = 0; step < 20; ++step) {
     std::vector<Vec<2>> x = c.x, u(c.x.size(), Vec<2>::Zero());
     for (size_t k = 0; k < u.size(); ++k)
       if (c.kind[k] == Kind::Solid) u[k] = (step % 2 ? 0.01 : 1.0) * Vec<2>(vel(rng), vel(rng));
-    const double before = energy(u);
+    const double before = c.energy(u);
     const auto rep =
         f.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, par, 1e-3, x, u, nullptr, &ids);
     restarts += rep.cold_restarts;
-    EXPECT_LE(energy(u), before * (1 + 1e-12)) << "step " << step;
+    EXPECT_LE(c.energy(u), before * (1 + 1e-12)) << "step " << step;
   }
   std::cout << "cold restarts: " << restarts << " of 19 warm-started passes\n";
 }
@@ -394,22 +401,13 @@ TEST(Friction, SweepsOnTwoThreadsInStripsConvergeToTheOneThreadAnswer) {
   Column c(96, 8);
   std::mt19937 rng(11);
   c.jitter(rng, 0.1);
-  std::uniform_real_distribution<double> vel(-0.05, 0.05);
-  std::vector<Vec<2>> u0(c.x.size(), Vec<2>::Zero());
-  for (size_t k = 0; k < u0.size(); ++k)
-    if (c.kind[k] == Kind::Solid) u0[k] = Vec<2>(vel(rng), vel(rng));
+  const std::vector<Vec<2>> u0 = c.random_velocities(rng, 0.05);
   std::vector<Real> mu(c.x.size(), 0.6);
   const Vec<2> g(0.0, -9.81);
   NeighborList nl;
   NeighborSearch<2>().build(c.x, 0.021, nl);
   std::vector<Real> ph;
   models::Friction<2>::overburden(c.x, c.kind, c.rho, g, params(config::Strip::Hat), ph);
-  auto energy = [&](const std::vector<Vec<2>>& u) {
-    double e = 0.0;
-    for (size_t k = 0; k < u.size(); ++k)
-      if (c.kind[k] == Kind::Solid) e += c.rho[k] * u[k].squaredNorm();
-    return e;
-  };
   auto run = [&](int threads, int sweeps, models::FrictionReport& rep) {
     const int before = par::max_threads();
     par::set_threads(threads);
@@ -434,7 +432,7 @@ TEST(Friction, SweepsOnTwoThreadsInStripsConvergeToTheOneThreadAnswer) {
   ASSERT_GE(r1.pairs, models::Friction<2>::kParallelPairs);
   std::cout << r1.pairs << " pairs\n";
   EXPECT_NE(u1, u2) << "two threads swept in the one-thread order";
-  EXPECT_LT(energy(u2), energy(u0));
+  EXPECT_LT(c.energy(u2), c.energy(u0));
   EXPECT_GT(r2.residual, 1e-4);  // 20 sweeps are far from converged, on either thread count
   double last = r2.residual;
   for (const int sweeps : {200, 2000}) {
