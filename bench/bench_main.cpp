@@ -313,8 +313,8 @@ void overburden(benchmark::State& st) {
 
 // The cost of the thread pool (core/parallel.cpp): one loop over 3 138 values (the paper cases'
 // particle count) on range(0) threads, and a loop whose blocks meet at 16 barriers (range(1) = 1;
-// the barrier's cost is (that time - the loop's) / 16). Wall time: the other threads' work is
-// not in the calling thread's CPU time.
+// a barrier costs about (that time - the 16 passes' work, pool/1/1 / T) / 16). Wall time: the
+// other threads' work is not in the calling thread's CPU time.
 void pool(benchmark::State& st) {
   const int before = par::max_threads();
   par::set_threads(static_cast<int>(st.range(0)));

@@ -9,6 +9,14 @@ target_compile_definitions(talus_unit_tests PRIVATE TALUS_SOURCE_DIR="${CMAKE_SO
 set(TALUS_TEST_ENV "OMP_NUM_THREADS=1")
 gtest_discover_tests(talus_unit_tests PROPERTIES LABELS unit ENVIRONMENT ${TALUS_TEST_ENV}
                      DISCOVERY_TIMEOUT 60)
+# The thread pool's tests once more under each wait policy (a waiting thread that only spins, and
+# one that sleeps at once; the tests above run with the default, spin then sleep).
+foreach(policy active passive)
+  add_test(NAME unit.parallel.${policy}
+           COMMAND talus_unit_tests --gtest_filter=Parallel.*:Friction.SweepsOnTwo*)
+  set_tests_properties(unit.parallel.${policy} PROPERTIES LABELS unit
+                       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=${policy}")
+endforeach()
 
 file(GLOB_RECURSE verif_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verification/*.cpp)
 if(verif_srcs)

@@ -1,10 +1,12 @@
 // The thread pool behind talus::par (parallel.hpp).
 //
-// The pool's threads stay alive between loops. A loop is published by bumping a generation
-// counter; each thread waits for the next generation, runs its part and counts itself done; the
-// calling thread runs part 0 and waits for the count. How a waiting thread waits follows
-// OMP_WAIT_POLICY, as OpenMP's own threads would:
-//   - unset: it spins for about 0.1 ms, then sleeps in the kernel (std::atomic::wait, a futex)
+// The pool's threads stay alive between loops. A loop is published by a new generation, a
+// counter with the loop's team size in its low bits; each thread of the team waits for the next
+// generation, runs its part and counts itself done, and a thread outside the team (left from an
+// earlier, larger team) waits on; the calling thread runs part 0 and waits for the count. How a
+// waiting thread waits follows OMP_WAIT_POLICY, as OpenMP's own threads would:
+//   - unset: it spins for 0.1-0.3 ms (kSpins pauses), then sleeps in the kernel (std::atomic::wait,
+//   a futex)
 //     until it is woken, so that a step's loops (microseconds apart) find the threads awake and
 //     an idle program, or one that has lost its cores to other processes, does not burn them;
 //   - `active`: it spins until there is work (the lowest latency on a machine of one's own);
@@ -44,7 +46,7 @@ inline void cpu_relax() {
 #endif
 }
 
-// Spins of cpu_relax() before a waiting thread sleeps: about 0.1 ms (a pause is 10-40 ns).
+// Spins of cpu_relax() before a waiting thread sleeps: 0.1-0.3 ms (a pause is 10-40 ns).
 constexpr int kSpins = 1 << 13;
 
 // Waits until a holds a value other than old and returns it. A thread that goes to sleep counts
@@ -52,8 +54,15 @@ constexpr int kSpins = 1 << 13;
 // (both sequentially consistent), either sees the sleeper and wakes it or is seen by it.
 template <class T>
 T await_change(const std::atomic<T>& a, T old, std::atomic<int>& sleepers, WaitPolicy policy) {
-  if (policy != WaitPolicy::passive) {
-    for (int i = 0; policy == WaitPolicy::active || i < kSpins; ++i) {
+  if (policy == WaitPolicy::active) {
+    for (;;) {
+      const T v = a.load(std::memory_order_acquire);
+      if (v != old) return v;
+      cpu_relax();
+    }
+  }
+  if (policy == WaitPolicy::spin_then_sleep) {
+    for (int i = 0; i < kSpins; ++i) {
       const T v = a.load(std::memory_order_acquire);
       if (v != old) return v;
       cpu_relax();
@@ -75,22 +84,23 @@ void bump(std::atomic<T>& a, T by, std::atomic<int>& sleepers) {
 
 thread_local bool t_in_run = false;
 
+// A generation holds the loop's team size in its low bits: teams up to 65 535 threads.
+constexpr int kTeamBits = 16;
+constexpr std::uint64_t kTeamMask = (std::uint64_t{1} << kTeamBits) - 1;
+
 class Pool {
  public:
+  // Never destroyed: its threads wait (or sleep) until the process ends, so that a loop run
+  // from a static destructor or an atexit handler, or a std::exit called inside a loop, finds
+  // the pool still there instead of one being torn down (still reachable: no leak for the
+  // leak checker).
   static Pool& instance() {
-    static Pool pool;
+    static Pool& pool = *new Pool;
     return pool;
   }
 
   Pool(const Pool&) = delete;
   Pool& operator=(const Pool&) = delete;
-
-  ~Pool() {
-    const std::lock_guard<std::mutex> lock(run_mutex_);
-    stop_ = true;
-    bump(gen_, 1u, gen_sleepers_);
-    for (std::thread& t : threads_) t.join();
-  }
 
   void run(int nt, void (*fn)(void*, int), void* ctx) {
     const std::lock_guard<std::mutex> lock(run_mutex_);
@@ -100,12 +110,18 @@ class Pool {
     nt_ = nt;
     error_ = nullptr;
     done_.store(0, std::memory_order_relaxed);
-    bump(gen_, 1u, gen_sleepers_);  // publishes the fields above to the threads
+    // The next generation, with the team in its low bits: a thread reads both in one load, so
+    // one outside this team never mistakes a later loop's team for this one's. (Publishes the
+    // fields above to the team.)
+    const std::uint64_t next = ((gen_.load(std::memory_order_relaxed) >> kTeamBits) + 1)
+                                   << kTeamBits |
+                               static_cast<std::uint64_t>(nt);
+    gen_.store(next, std::memory_order_seq_cst);
+    if (gen_sleepers_.load(std::memory_order_seq_cst) > 0) gen_.notify_all();
     part(0);
-    // Every thread of the pool counts itself done, those outside the team at once.
-    const int all = static_cast<int>(threads_.size());
+    const int helpers = nt - 1;
     int d = done_.load(std::memory_order_acquire);
-    while (d != all) d = await_change(done_, d, done_sleepers_, policy_);
+    while (d != helpers) d = await_change(done_, d, done_sleepers_, policy_);
     if (error_) {
       std::exception_ptr e = error_;
       error_ = nullptr;
@@ -127,10 +143,11 @@ class Pool {
   Pool() : policy_(wait_policy_from_env()) {}
 
   void grow(int workers) {
-    const std::uint32_t seen = gen_.load(std::memory_order_relaxed);
+    const std::uint64_t seen = gen_.load(std::memory_order_relaxed);
     while (static_cast<int>(threads_.size()) < workers) {
       const int w = static_cast<int>(threads_.size()) + 1;
       threads_.emplace_back([this, w, seen] { work(w, seen); });
+      threads_.back().detach();  // (the pool is never destroyed; the process ends them)
     }
   }
 
@@ -145,11 +162,11 @@ class Pool {
     t_in_run = false;
   }
 
-  void work(int w, std::uint32_t seen) {
+  void work(int w, std::uint64_t seen) {
     for (;;) {
       seen = await_change(gen_, seen, gen_sleepers_, policy_);
-      if (stop_) return;
-      if (w < nt_) part(w);
+      if (w >= static_cast<int>(seen & kTeamMask)) continue;  // not in this loop's team
+      part(w);
       bump(done_, 1, done_sleepers_);
     }
   }
@@ -157,15 +174,15 @@ class Pool {
   const WaitPolicy policy_;
   std::mutex run_mutex_;  // one loop at a time, whichever thread starts it
   std::vector<std::thread> threads_;
-  // The current loop: written by the calling thread before it bumps gen_, read after it.
+  // The current loop: written by the calling thread before it publishes gen_, read by the team
+  // after it.
   void (*fn_)(void*, int) = nullptr;
   void* ctx_ = nullptr;
   int nt_ = 0;
-  bool stop_ = false;
   std::mutex error_mutex_;
   std::exception_ptr error_;
   // Each counter on its own cache line: the threads spin on them.
-  alignas(64) std::atomic<std::uint32_t> gen_{0};
+  alignas(64) std::atomic<std::uint64_t> gen_{0};
   alignas(64) std::atomic<int> gen_sleepers_{0};
   alignas(64) std::atomic<int> done_{0};
   alignas(64) std::atomic<int> done_sleepers_{0};
@@ -177,7 +194,7 @@ class Pool {
 }  // namespace
 
 int team(int nt) {
-  return t_in_run ? 1 : std::max(1, nt);
+  return t_in_run ? 1 : std::clamp(nt, 1, static_cast<int>(kTeamMask));
 }
 
 bool one_thread() {

@@ -23,11 +23,20 @@ namespace talus::par {
 // about a microsecond, and on a loaded machine a thread that has lost its core costs milliseconds.
 inline constexpr Index kParallelMin = 1024;
 
+// The most threads a loop may have at all (OMP_THREAD_LIMIT; 1 in a build without OpenMP).
+inline int thread_limit() {
+#ifdef _OPENMP
+  return std::max(1, omp_get_thread_limit());
+#else
+  return 1;
+#endif
+}
+
 // The threads a loop may get: OMP_NUM_THREADS (or set_threads), within the thread limit
 // (OMP_THREAD_LIMIT).
 inline int max_threads() {
 #ifdef _OPENMP
-  return std::max(1, std::min(omp_get_max_threads(), omp_get_thread_limit()));
+  return std::min(omp_get_max_threads(), thread_limit());
 #else
   return 1;
 #endif
@@ -152,7 +161,7 @@ T sum_before(const Block& blk, std::vector<T>& shared, T value) {
 // arrival); a body that throws must not call sync().
 template <class F>
 int blocks(Index n, F&& body, int nt) {
-  nt = nt <= 1 ? 1 : detail::team(nt);
+  nt = nt <= 1 ? 1 : detail::team(std::min(nt, thread_limit()));
   if (nt <= 1) {
     body(Block{0, 1, Index{0}, n});
     return 1;

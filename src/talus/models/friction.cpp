@@ -304,7 +304,9 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   // the pairs). The strips touch no particle in common, so the threads sweep them at once, each
   // in height order, and thread 0 then sweeps the boundary pairs; a downward sweep runs the same
   // order backwards. This is Gauss-Seidel in another order than one thread's, so the result
-  // depends on the thread count (as the pressure solve's does).
+  // depends on the thread count (as the pressure solve's does). The strips follow
+  // par::max_threads(): where the loop gets a team of one (inside another loop, or a
+  // par::OneThread scope) one thread sweeps the same strip order, with the same result.
   const int nt = pairs_.size() >= static_cast<size_t>(kParallelPairs) ? par::max_threads() : 1;
   group_.assign(pairs_.size(), 0);
   group_start_.assign(static_cast<size_t>(nt) + 2, 0);
@@ -393,9 +395,9 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   };
   auto sweeps = [&] {
     if (nt == 1) return serial();
-    // Each thread's largest change of a sweep, in two rows by the sweep's parity: a thread that
-    // starts the next sweep does not overwrite what a slower one is still reading.
-    change_.assign(2 * static_cast<size_t>(nt), 0.0);
+    // Each thread's largest change of a sweep. A thread writes its entry only after the next
+    // sweep's first sync, which every thread reaches only once it has read this sweep's entries.
+    change_.assign(static_cast<size_t>(nt), 0.0);
     const auto boundary_b = static_cast<size_t>(group_start_[static_cast<size_t>(nt)]);
     const auto boundary_e = static_cast<size_t>(group_start_[static_cast<size_t>(nt) + 1]);
     par::blocks(
@@ -417,10 +419,9 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
               blk.sync();
               c = std::max(c, pass(sb, se, true));
             }
-            Real* row = change_.data() + static_cast<size_t>(sweep % 2) * static_cast<size_t>(nt);
-            row[t] = c;
+            change_[t] = c;
             blk.sync();
-            const Real all = *std::max_element(row, row + nt);
+            const Real all = *std::max_element(change_.begin(), change_.end());
             if (t == 0) rep.residual = std::sqrt(all);
             if (all < converged2) break;
           }

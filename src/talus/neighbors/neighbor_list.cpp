@@ -75,7 +75,7 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
     // The same stable sort on threads. Each thread counts its block of particles per cell; the
     // cells are then split between the threads, and each turns its cells' counts into the
     // cursors of every block (block by block within a cell, so the order is the serial one);
-    // finally each thread scatters its own block. The arrays are sized before the region, which
+    // finally each thread scatters its own block. The arrays are sized before the loop, which
     // then allocates nothing (a body that waits at a barrier must not throw).
     if (static_cast<int>(cursor_.size()) < nt) cursor_.resize(static_cast<size_t>(nt));
     for (auto& h : cursor_)

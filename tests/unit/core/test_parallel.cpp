@@ -2,6 +2,7 @@
 // exceptions, loops within loops, and teams that change between loops.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <thread>
@@ -34,9 +35,10 @@ TEST(Parallel, ForEachVisitsEveryIndexOnceOnEveryTeam) {
         who[static_cast<size_t>(i)] = std::this_thread::get_id();
       });
       for (Index i = 0; i < n; ++i) ASSERT_EQ(hits[static_cast<size_t>(i)], 1) << nt << " " << n;
-      if (n > 0) {
+      if (n > 0) {  // (a thread limit may give fewer threads than asked for)
         const bool several = who.front() != who.back();
-        EXPECT_EQ(several, nt > 1 && n >= par::kParallelMin) << nt << " threads, n = " << n;
+        EXPECT_EQ(several, par::max_threads() > 1 && n >= par::kParallelMin)
+            << nt << " threads, n = " << n;
       }
     }
   }
@@ -68,9 +70,10 @@ TEST(Parallel, ReduceCombinesTheBlocksInOrder) {
 TEST(Parallel, BlocksSyncSeesEveryBlocksWritesAndCountsTheTeam) {
   // Each block writes its rows, syncs, then reads the rows of the next block: only a barrier
   // that waits for every block makes every read see the written value. Repeated, so that a
-  // barrier that let one thread through early would show.
+  // barrier that let one thread through early would show. Three threads first, then two: the
+  // pool keeps its third thread, which then sits out each loop (and its barriers).
   const Index n = 4 * par::kParallelMin;
-  for (const int nt : {2, 3}) {
+  for (const int nt : {3, 2}) {
     const Threads threads(nt);
     std::vector<int> a(static_cast<size_t>(n));
     for (int round = 1; round <= 200; ++round) {
@@ -86,7 +89,7 @@ TEST(Parallel, BlocksSyncSeesEveryBlocksWritesAndCountsTheTeam) {
             for (Index i = blk.b; i < blk.e; ++i) a[static_cast<size_t>(i)] = -round;
           },
           nt);
-      ASSERT_EQ(team, nt);
+      ASSERT_EQ(team, std::min(nt, par::thread_limit()));
       ASSERT_EQ(wrong.load(), 0) << nt << " threads, round " << round;
     }
   }
@@ -94,6 +97,7 @@ TEST(Parallel, BlocksSyncSeesEveryBlocksWritesAndCountsTheTeam) {
 
 TEST(Parallel, AnExceptionInAnyBlockIsRethrownAndThePoolGoesOn) {
   const Threads threads(2);
+  if (par::max_threads() < 2) GTEST_SKIP() << "no second thread (a thread limit)";
   const Index n = 2 * par::kParallelMin;
   for (const int thrower : {0, 1}) {
     EXPECT_THROW(par::blocks(
@@ -115,10 +119,11 @@ TEST(Parallel, ALoopWithinALoopRunsOnTheThreadThatMeetsIt) {
   // with sync cannot wait for threads that are busy in the outer loop), and every index of both
   // loops is still visited once.
   const Threads threads(2);
+  if (par::max_threads() < 2) GTEST_SKIP() << "no second thread (a thread limit)";
   const Index n = par::kParallelMin;
   std::vector<std::atomic<int>> inner_hits(static_cast<size_t>(2 * n));
   std::atomic<int> inner_teams{0};
-  par::blocks(
+  const int outer = par::blocks(
       2 * n,
       [&](const par::Block& blk) {
         const int team = par::blocks(
@@ -131,6 +136,7 @@ TEST(Parallel, ALoopWithinALoopRunsOnTheThreadThatMeetsIt) {
         inner_teams += team;
       },
       2);
+  EXPECT_EQ(outer, 2);
   EXPECT_EQ(inner_teams.load(), 2);  // two outer blocks, each inner loop a team of one
   for (const auto& h : inner_hits) ASSERT_EQ(h.load(), 1);
 }
@@ -142,6 +148,7 @@ namespace talus {
 namespace {
 TEST(Parallel, OneThreadScopeKeepsLoopsOnTheCallingThreadUntilItEnds) {
   const Threads threads(2);
+  if (par::max_threads() < 2) GTEST_SKIP() << "no second thread (a thread limit)";
   const Index n = 4 * par::kParallelMin;
   auto threads_used = [&] {
     std::vector<std::thread::id> who(static_cast<size_t>(n));

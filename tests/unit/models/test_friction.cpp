@@ -393,10 +393,12 @@ TEST(Friction, NeverRaisesTheKineticEnergyEvenWarmStarted) {
 
 // From Friction::kParallelPairs pairs the sweeps run on threads, in lateral strips with the
 // pairs across a cut swept after them. On a wide jittered block with random velocities, on two
-// threads: the strips and the boundary were all used (the result differs from one thread's);
-// the pass removes kinetic energy, as on one thread; the residual falls with the sweeps as on
-// one thread; and with enough sweeps to converge (1e-7 m/s), both thread counts reach the same
-// velocities within 1e-5 m/s (Gauss-Seidel in another order, converging to the same answer).
+// threads: the result differs from one thread's (another order); it equals, bit for bit, the same
+// strip order swept by one thread (par::OneThread with two threads set: the strips share no
+// particle, so a race between them would show here) and a second two-thread run; the pass removes
+// kinetic energy, as on one thread; the residual falls with the sweeps as on one thread; and with
+// enough sweeps to converge (1e-7 m/s), both thread counts reach the same velocities within 1e-5
+// m/s (Gauss-Seidel in another order, converging to the same answer).
 TEST(Friction, SweepsOnTwoThreadsInStripsConvergeToTheOneThreadAnswer) {
   Column c(96, 8);
   std::mt19937 rng(11);
@@ -408,14 +410,17 @@ TEST(Friction, SweepsOnTwoThreadsInStripsConvergeToTheOneThreadAnswer) {
   NeighborSearch<2>().build(c.x, 0.021, nl);
   std::vector<Real> ph;
   models::Friction<2>::overburden(c.x, c.kind, c.rho, g, params(config::Strip::Hat), ph);
-  auto run = [&](int threads, int sweeps, models::FrictionReport& rep) {
+  auto run = [&](int threads, int sweeps, models::FrictionReport& rep, bool one_thread = false) {
     const int before = par::max_threads();
     par::set_threads(threads);
-    auto par = params(config::Strip::Hat);
-    par.options.iterations = sweeps;
+    auto fp = params(config::Strip::Hat);
+    fp.options.iterations = sweeps;
     models::Friction<2> f;
     std::vector<Vec<2>> x = c.x, u = u0;
-    rep = f.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, par, 1e-3, x, u);
+    {
+      const par::OneThread serial(one_thread);
+      rep = f.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, fp, 1e-3, x, u);
+    }
     par::set_threads(before);
     return u;
   };
@@ -432,6 +437,9 @@ TEST(Friction, SweepsOnTwoThreadsInStripsConvergeToTheOneThreadAnswer) {
   ASSERT_GE(r1.pairs, models::Friction<2>::kParallelPairs);
   std::cout << r1.pairs << " pairs\n";
   EXPECT_NE(u1, u2) << "two threads swept in the one-thread order";
+  models::FrictionReport rs;
+  EXPECT_EQ(run(2, 20, rs, true), u2) << "the strips swept by one thread";
+  EXPECT_EQ(run(2, 20, rs), u2) << "a second two-thread run";
   EXPECT_LT(c.energy(u2), c.energy(u0));
   EXPECT_GT(r2.residual, 1e-4);  // 20 sweeps are far from converged, on either thread count
   double last = r2.residual;
