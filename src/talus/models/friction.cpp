@@ -308,9 +308,8 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   // par::max_threads(): where the loop gets a team of one (inside another loop, or a
   // par::OneThread scope) one thread sweeps the same strip order, with the same result.
   const int nt = pairs_.size() >= static_cast<size_t>(kParallelPairs) ? par::max_threads() : 1;
-  group_.assign(pairs_.size(), 0);
-  group_start_.assign(static_cast<size_t>(nt) + 2, 0);
   if (nt > 1) {
+    group_.resize(pairs_.size());
     const Vec<D> side_axis = frame<D>(gravity)[0];
     std::vector<Real> mid(pairs_.size());
     for (size_t q = 0; q < pairs_.size(); ++q)
@@ -330,9 +329,10 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
       const int a = strip(pairs_[q].i), b = strip(pairs_[q].j);
       group_[q] = a == b ? a : nt;
     }
+    group_start_.assign(static_cast<size_t>(nt) + 2, 0);
+    for (const int g : group_) ++group_start_[static_cast<size_t>(g) + 1];
+    for (size_t g = 1; g < group_start_.size(); ++g) group_start_[g] += group_start_[g - 1];
   }
-  for (const int g : group_) ++group_start_[static_cast<size_t>(g) + 1];
-  for (size_t g = 1; g < group_start_.size(); ++g) group_start_[g] += group_start_[g - 1];
   // place_[q]: where pair q of the built order now is.
   place_.resize(pairs_.size());
   if (by_height || nt > 1) {
@@ -344,8 +344,8 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
           by_height ? std::min(x[pairs_[k].i].dot(up), x[pairs_[k].j].dot(up)) : Real{0},
           static_cast<std::uint32_t>(k)};
     std::sort(height_order_.begin(), height_order_.end(), [&](const auto& a, const auto& b) {
-      const int ga = group_[a.second], gb = group_[b.second];
-      if (ga != gb) return ga < gb;
+      if (nt > 1 && group_[a.second] != group_[b.second])
+        return group_[a.second] < group_[b.second];
       return a.first != b.first ? a.first < b.first : a.second < b.second;
     });
     for (size_t k = 0; k < pairs_.size(); ++k)
