@@ -5,10 +5,10 @@
 // generation, runs its part and counts itself done, and a thread outside the team (left from an
 // earlier, larger team) waits on; the calling thread runs part 0 and waits for the count. How a
 // waiting thread waits follows OMP_WAIT_POLICY, as OpenMP's own threads would:
-//   - unset: it spins for 0.1-0.3 ms (kSpins pauses), then sleeps in the kernel (std::atomic::wait,
-//   a futex)
-//     until it is woken, so that a step's loops (microseconds apart) find the threads awake and
-//     an idle program, or one that has lost its cores to other processes, does not burn them;
+//   - unset: it spins for 0.1-0.3 ms (kSpins pauses), then sleeps in the kernel
+//     (std::atomic::wait, a futex) until it is woken, so that a step's loops (microseconds apart)
+//     find the threads awake and an idle program, or one that has lost its cores to other
+//     processes, does not burn them;
 //   - `active`: it spins until there is work (the lowest latency on a machine of one's own);
 //   - `passive`: it sleeps at once (the least CPU time on a shared machine).
 #include "talus/core/parallel.hpp"
@@ -75,11 +75,17 @@ T await_change(const std::atomic<T>& a, T old, std::atomic<int>& sleepers, WaitP
   return v;
 }
 
+// Wakes whoever sleeps on a, after a (sequentially consistent) change of a.
+template <class T>
+void wake(std::atomic<T>& a, std::atomic<int>& sleepers) {
+  if (sleepers.load(std::memory_order_seq_cst) > 0) a.notify_all();
+}
+
 // Adds `by` to a and wakes whoever sleeps on it.
 template <class T>
 void bump(std::atomic<T>& a, T by, std::atomic<int>& sleepers) {
   a.fetch_add(by, std::memory_order_seq_cst);
-  if (sleepers.load(std::memory_order_seq_cst) > 0) a.notify_all();
+  wake(a, sleepers);
 }
 
 thread_local bool t_in_run = false;
@@ -117,7 +123,7 @@ class Pool {
                                    << kTeamBits |
                                static_cast<std::uint64_t>(nt);
     gen_.store(next, std::memory_order_seq_cst);
-    if (gen_sleepers_.load(std::memory_order_seq_cst) > 0) gen_.notify_all();
+    wake(gen_, gen_sleepers_);
     part(0);
     const int helpers = nt - 1;
     int d = done_.load(std::memory_order_acquire);

@@ -8,19 +8,13 @@
 #include <thread>
 #include <vector>
 
+#include "../threads.hpp"
 #include "talus/core/parallel.hpp"
 
 namespace talus {
 namespace {
 
-// Sets the thread count for one test and restores it after.
-struct Threads {
-  int before;
-  explicit Threads(int n) : before(par::max_threads()) { par::set_threads(n); }
-  ~Threads() { par::set_threads(before); }
-  Threads(const Threads&) = delete;
-  Threads& operator=(const Threads&) = delete;
-};
+using test::Threads;
 
 TEST(Parallel, ForEachVisitsEveryIndexOnceOnEveryTeam) {
   // Teams of 1-4 threads (more than the cores is allowed), below and above the threshold: each
@@ -141,11 +135,6 @@ TEST(Parallel, ALoopWithinALoopRunsOnTheThreadThatMeetsIt) {
   for (const auto& h : inner_hits) ASSERT_EQ(h.load(), 1);
 }
 
-}  // namespace
-}  // namespace talus
-
-namespace talus {
-namespace {
 TEST(Parallel, OneThreadScopeKeepsLoopsOnTheCallingThreadUntilItEnds) {
   const Threads threads(2);
   if (par::max_threads() < 2) GTEST_SKIP() << "no second thread (a thread limit)";

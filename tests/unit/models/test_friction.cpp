@@ -4,6 +4,7 @@
 #include <random>
 
 #include "../lattice.hpp"
+#include "../threads.hpp"
 #include "talus/core/parallel.hpp"
 #include "talus/models/friction.hpp"
 
@@ -411,8 +412,7 @@ TEST(Friction, SweepsOnTwoThreadsInStripsConvergeToTheOneThreadAnswer) {
   std::vector<Real> ph;
   models::Friction<2>::overburden(c.x, c.kind, c.rho, g, params(config::Strip::Hat), ph);
   auto run = [&](int threads, int sweeps, models::FrictionReport& rep, bool one_thread = false) {
-    const int before = par::max_threads();
-    par::set_threads(threads);
+    const test::Threads team(threads);
     auto fp = params(config::Strip::Hat);
     fp.options.iterations = sweeps;
     models::Friction<2> f;
@@ -421,16 +421,9 @@ TEST(Friction, SweepsOnTwoThreadsInStripsConvergeToTheOneThreadAnswer) {
       const par::OneThread serial(one_thread);
       rep = f.apply(nl, c.kind, c.rho, mu, ph, nullptr, nullptr, g, fp, 1e-3, x, u);
     }
-    par::set_threads(before);
     return u;
   };
-  {
-    const int before = par::max_threads();
-    par::set_threads(2);
-    const bool two = par::max_threads() >= 2;
-    par::set_threads(before);
-    if (!two) GTEST_SKIP() << "no second thread (a thread limit)";
-  }
+  if (par::thread_limit() < 2) GTEST_SKIP() << "no second thread (a thread limit)";
   models::FrictionReport r1, r2;
   const auto u1 = run(1, 20, r1);
   const auto u2 = run(2, 20, r2);
