@@ -63,6 +63,10 @@ set_tests_properties(cli.restart PROPERTIES LABELS "cli;short" ENVIRONMENT ${TAL
 add_test(NAME cli.repose
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_repose.sh $<TARGET_FILE:talus>)
 set_tests_properties(cli.repose PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
+add_test(NAME cli.wedge_case
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_wedge_case.sh $<TARGET_FILE:talus>
+                 ${CMAKE_SOURCE_DIR}/scripts/wedge_case.py)
+set_tests_properties(cli.wedge_case PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
 add_test(NAME cli.numerical_failures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_numerical_failures.sh $<TARGET_FILE:talus>
                  ${CMAKE_SOURCE_DIR}/cases/paper/fluid2.yaml)
