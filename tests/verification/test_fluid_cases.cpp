@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
+#include <memory>
 
 #include "support.hpp"
 #include "talus/analysis/measures.hpp"
@@ -142,4 +144,36 @@ TEST(DamBreakRest, Fluid1EndsAtRestWithAFlatSurface) {
   }
   EXPECT_GE(checked, 3);
   EXPECT_LT(e.spread.back(), 1.0) << "t = " << e.t.back();
+}
+
+// The step-start neighbour list taken from the last step (numerics.neighbor_reuse_weight): on
+// paper/fluid2 at a fixed step it is reused at most step starts, and the run stays that of a new
+// search every step up to round-off. Measured: positions 1.1e-14 l0 apart after 200 steps (0.04
+// s; the splash makes the two chaotic beyond 0.1 s). A list whose distances were not taken again
+// at the step start, or that lacked pairs of weight near the bound, moves them by far more: the
+// 1e-9 l0 allowed is round-off grown over 200 steps with five orders of magnitude to spare.
+TEST(DamBreak, Fluid2StepStartNeighbourListReusedUpToRoundOff) {
+  auto c = io::read_case(verify::case_path("paper/fluid2.yaml"));
+  c.numerics.dt_fixed = 2e-4;
+  const int steps = 200;
+  auto run = [&](double weight) {
+    auto cc = c;
+    cc.numerics.neighbor_reuse_weight = weight;
+    auto sim = std::make_unique<Simulation<2>>(cc);
+    for (int k = 0; k < steps; ++k) sim->advance(1e9);
+    return sim;
+  };
+  const auto kept = run(c.numerics.neighbor_reuse_weight), fresh = run(0.0);
+  EXPECT_EQ(fresh->neighbor_reuses(), 0);
+  EXPECT_EQ(fresh->neighbor_searches(), 2 * steps + 1);  // (one more for the initial density)
+  EXPECT_GT(kept->neighbor_reuses(), 0.8 * steps);
+  EXPECT_EQ(kept->neighbor_searches() + kept->neighbor_reuses(), 2 * steps + 1);
+  const auto& a = kept->particles();
+  const auto& b = fresh->particles();
+  ASSERT_EQ(a.size(), b.size());
+  double dx = 0.0;
+  for (Index i = 0; i < a.size(); ++i) dx = std::max(dx, (a.x[i] - b.x[i]).norm());
+  std::cout << "fluid2, " << steps << " steps: " << kept->neighbor_reuses()
+            << " step starts reused, positions " << dx / c.l0 << " l0 apart\n";
+  EXPECT_LT(dx, 1e-9 * c.l0);
 }

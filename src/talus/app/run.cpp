@@ -324,6 +324,11 @@ int run_dim(const config::Case& c, const RunOptions& opt) {
       .set("overburden", pt.overburden)
       .set("friction", pt.friction)
       .set("diagnostics", pt.diagnostics);
+  // Neighbour searches, and step starts that took the last step's list instead
+  // (numerics.neighbor_reuse_weight).
+  run["neighbor_lists"]
+      .set("searches", sim.neighbor_searches())
+      .set("step_starts_reused", sim.neighbor_reuses());
   run["memory"]
       .set("peak_resident_bytes", memory::peak_resident_bytes())
       .set("huge_pages_kernel", memory::huge_page_mode())

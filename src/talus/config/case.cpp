@@ -277,6 +277,8 @@ class Checks {
 void check_numerics(const Numerics& n, Checks& ck) {
   const std::string p = "numerics.";
   ck.need(n.re_over_l0 > 1.0, p + "influence_radius", n.re_over_l0, "a number > 1 (re/l0)");
+  ck.need(n.neighbor_reuse_weight >= 0.0 && n.neighbor_reuse_weight <= 1e-2,
+          p + "neighbor_reuse_weight", n.neighbor_reuse_weight, "a number in [0, 0.01]");
   ck.need(n.gamma >= 0.0, p + "source_gamma", n.gamma, "a number >= 0");
   ck.need(n.alpha >= 0.0, p + "compressibility", n.alpha, "a number >= 0 (1/Pa)");
   ck.need(n.gradient_floor >= 0.0 && n.gradient_floor <= 1.0, p + "gradient_floor",

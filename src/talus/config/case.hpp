@@ -128,6 +128,10 @@ struct Settle {
 
 struct Numerics {
   double re_over_l0 = 2.1;  // -, influence radius of every operator
+  // -: the step-start neighbour list is the last step's (at x*, its distances taken again) while
+  // the largest weight a pair missing from it could have stays below this; 0: a new search
+  // every time (docs/performance-notes.md, session 21).
+  double neighbor_reuse_weight = 1.0e-6;
   SourceTerm source = SourceTerm::Mixed;
   double gamma = 0.01;  // -, relaxation of the density term in the mixed source
   DensityAt density_at = DensityAt::StepStart;

@@ -624,6 +624,7 @@ struct NumericsKey {
 
 const NumericsKey kNumericsKeys[] = {
     {"influence_radius", &Numerics::re_over_l0},
+    {"neighbor_reuse_weight", &Numerics::neighbor_reuse_weight},
     {"source_term", &Numerics::source},
     {"source_gamma", &Numerics::gamma},
     {"source_density", &Numerics::density_at},

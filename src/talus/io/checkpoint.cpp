@@ -102,6 +102,7 @@ std::string encode_checkpoint(const SimState<D>& s) {
   w.vec(s.driver);
   w.vec(s.friction_keys);
   w.vec(s.friction_forces);
+  w.vec(s.x_listed);
   std::string out(kMagic, 8);
   Writer h;
   h.pod<std::uint32_t>(kCheckpointVersion);
@@ -155,7 +156,10 @@ SimState<D> decode_checkpoint(const std::string& b, const std::string& what) {
   s.friction_forces = p.vec<Vec<D>>();
   if (s.friction_keys.size() != s.friction_forces.size())
     p.fail("friction warm-start keys and forces of different lengths");
+  s.x_listed = p.vec<Vec<D>>();
   const size_t n = ps.x.size();
+  if (!s.x_listed.empty() && s.x_listed.size() != n)
+    p.fail("neighbour-list positions of another length than the particles");
   if (ps.u.size() != n || ps.p.size() != n || ps.n.size() != n || ps.kind.size() != n ||
       ps.material.size() != n || ps.surface.size() != n || ps.id.size() != n)
     p.fail("particle arrays of different lengths");

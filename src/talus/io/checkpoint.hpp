@@ -12,7 +12,7 @@
 
 namespace talus::io {
 
-inline constexpr unsigned kCheckpointVersion = 2;
+inline constexpr unsigned kCheckpointVersion = 3;
 
 template <int D>
 std::string encode_checkpoint(const SimState<D>& s);

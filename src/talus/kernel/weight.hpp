@@ -13,6 +13,15 @@ inline Real weight_r2(Real r2, Real re2) {
   return s * s * s;
 }
 
+// The largest weight a pair can have that was at least re apart before its two particles moved
+// by at most d each: it is then at least re - 2 d apart, and w(re - 2 d) = (4 d/re - 4 d^2/re^2)^3
+// is below (4 d / re)^3. (The bound for a list kept from positions the particles have since
+// left by at most d: what the pairs it lacks can weigh.)
+inline Real weight_bound_after_move(Real d, Real re) {
+  const Real b = 4.0 * d / re;
+  return b * b * b;
+}
+
 inline Real weight(Real r, Real re) {
   return weight_r2(r * r, re * re);
 }

@@ -233,6 +233,28 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
 }
 
 template <int D>
+Real largest_displacement(const std::vector<Vec<D>>& from, const std::vector<Vec<D>>& to) {
+  if (from.size() != to.size())
+    throw std::invalid_argument("largest_displacement: two position sets of different sizes");
+  const Real d2 = par::max(static_cast<Index>(to.size()), [&](Index i) -> Real {
+    const Vec<D> dx = to[static_cast<size_t>(i)] - from[static_cast<size_t>(i)];
+    return dx.allFinite() ? dx.squaredNorm() : std::numeric_limits<Real>::infinity();
+  });
+  return std::sqrt(d2);
+}
+
+template <int D>
+void refresh_distances(NeighborList& nl, const std::vector<Vec<D>>& x) {
+  if (nl.rows() != static_cast<Index>(x.size()))
+    throw std::invalid_argument("refresh_distances: the list is not of these particles");
+  par::for_each(nl.rows(), [&](Index i) {
+    const Vec<D> p = x[static_cast<size_t>(i)];
+    for (Index k = nl.begin(i); k < nl.end(i); ++k)
+      nl.r2[static_cast<size_t>(k)] = (x[static_cast<size_t>(nl.index[k])] - p).squaredNorm();
+  });
+}
+
+template <int D>
 NeighborList brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius) {
   NeighborList out;
   const Index n = static_cast<Index>(x.size());
@@ -253,6 +275,10 @@ NeighborList brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius) {
 
 template class NeighborSearch<2>;
 template class NeighborSearch<3>;
+template Real largest_displacement<2>(const std::vector<Vec<2>>&, const std::vector<Vec<2>>&);
+template Real largest_displacement<3>(const std::vector<Vec<3>>&, const std::vector<Vec<3>>&);
+template void refresh_distances<2>(NeighborList&, const std::vector<Vec<2>>&);
+template void refresh_distances<3>(NeighborList&, const std::vector<Vec<3>>&);
 template NeighborList brute_force_neighbors<2>(const std::vector<Vec<2>>&, Real);
 template NeighborList brute_force_neighbors<3>(const std::vector<Vec<3>>&, Real);
 

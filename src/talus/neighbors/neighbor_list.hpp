@@ -39,6 +39,16 @@ class NeighborSearch {
   std::vector<Index> part_;                 // per-thread sums between the phases of a build
 };
 
+// The largest distance any particle has moved from positions `from` to `to` (the same particles,
+// in the same order), m; infinity when a position is not finite.
+template <int D>
+Real largest_displacement(const std::vector<Vec<D>>& from, const std::vector<Vec<D>>& to);
+
+// The squared distance of every pair of nl taken again at positions x (the same particles as the
+// list's); the rows keep their pairs, also those now beyond the radius the list was built with.
+template <int D>
+void refresh_distances(NeighborList& nl, const std::vector<Vec<D>>& x);
+
 // O(N^2) reference, for tests only.
 template <int D>
 NeighborList brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius);

@@ -20,6 +20,9 @@ struct SimState {
   // Friction warm start: last step's pair forces (N/m^3), keyed by the two particle ids.
   std::vector<std::uint64_t> friction_keys;
   std::vector<Vec<D>> friction_forces;
+  // Where the last step searched its neighbours (x*): the next step starts from that list
+  // (numerics.neighbor_reuse_weight), searched again here on a restore. Empty: none to reuse.
+  std::vector<Vec<D>> x_listed;
 };
 
 }  // namespace talus

@@ -9,6 +9,7 @@
 #include "talus/core/error.hpp"
 #include "talus/core/parallel.hpp"
 #include "talus/geometry/build.hpp"
+#include "talus/kernel/weight.hpp"
 #include "talus/models/collision.hpp"
 #include "talus/models/viscosity.hpp"
 
@@ -64,9 +65,33 @@ Simulation<D>::Simulation(const config::Case& c) : case_cfg_(c) {
   derived_.first_dt = dt_;
   // Initial number density (for the step-start source of the first step) and diagnostics.
   search_.build(ps_.x, re_, nl_);
+  ++searches_;
+  x_listed_ = ps_.x;  // (the first step starts where this list was searched)
   const auto s = support(nl_);
   par::for_each(ps_.size(),
                 [&](Index i) { ps_.n[i] = ops::number_density(s, i, [](Index) { return true; }); });
+}
+
+// A pair missing from the list was at least re apart where it was searched, so it weighs less
+// than kernel::weight_bound_after_move(d) now (d: the largest displacement since). The pairs the
+// list holds have their distances taken again, and those now beyond re weigh 0.
+template <int D>
+void Simulation<D>::neighbors_at_step_start() {
+  const Index n = ps_.size();
+  bool reuse = x_listed_.size() == static_cast<size_t>(n) && nl_.rows() == n;
+  if (reuse) {
+    const Real d = largest_displacement(x_listed_, ps_.x);
+    reuse = d < 0.5 * re_ &&
+            kernel::weight_bound_after_move(d, re_) < case_cfg_.numerics.neighbor_reuse_weight;
+  }
+  x_listed_.clear();
+  if (reuse) {
+    refresh_distances(nl_, ps_.x);
+    ++reuses_;
+  } else {
+    search_.build(ps_.x, re_, nl_);
+    ++searches_;
+  }
 }
 
 template <int D>
@@ -283,7 +308,7 @@ StepReport Simulation<D>::advance(Real until) {
 
   // 1. Neighbours at x^n; number density at the start of the step.
   auto t0 = Clock::now();
-  search_.build(ps_.x, re_, nl_);
+  neighbors_at_step_start();
   times_.neighbors += since(t0);
   auto s = support(nl_);
   t0 = Clock::now();
@@ -314,6 +339,8 @@ StepReport Simulation<D>::advance(Real until) {
   // Neighbours at x*.
   t0 = Clock::now();
   search_.build(ps_.x, re_, nl_);
+  ++searches_;
+  x_listed_ = ps_.x;
   times_.neighbors += since(t0);  // s refers to nl_ and x, now at x*
 
   // 4. Collisions.
@@ -431,6 +458,7 @@ StepReport Simulation<D>::advance(Real until) {
   }
   if (lost > 0) {
     ps_.compact(keep);
+    x_listed_.clear();  // (the list's indices are those before)
     u_prev_.clear();
     accel_prev_.clear();
     pressure_acc_.clear();
@@ -480,6 +508,7 @@ SimState<D> Simulation<D>::state() const {
   s.pressure_acc = pressure_acc_;
   s.friction_keys = friction_.memory().key;
   s.friction_forces = friction_.memory().force;
+  s.x_listed = x_listed_;
   return s;
 }
 
@@ -489,6 +518,13 @@ void Simulation<D>::restore(const SimState<D>& s) {
     if (m < 0 || static_cast<size_t>(m) >= case_cfg_.materials.size())
       throw std::invalid_argument("restore: a particle's material is not in this case");
   ps_ = s.particles;
+  // The list the run would start its next step from: searched again where it was searched.
+  x_listed_.clear();
+  if (!s.x_listed.empty() && s.x_listed.size() == ps_.x.size()) {
+    search_.build(s.x_listed, re_, nl_);
+    ++searches_;
+    x_listed_ = s.x_listed;
+  }
   ppe_.drop_multigrid();
   time_ = s.time;
   dt_ = s.dt;

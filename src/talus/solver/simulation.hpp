@@ -74,6 +74,10 @@ class Simulation {
   const Derived& derived() const { return derived_; }
   const config::Case& case_() const { return case_cfg_; }
   const PhaseTimes& phase_times() const { return times_; }
+  // Neighbour searches so far, and step starts that took the last step's list instead of one
+  // (numerics.neighbor_reuse_weight).
+  long neighbor_searches() const { return searches_; }
+  long neighbor_reuses() const { return reuses_; }
   Index lost_total() const { return lost_total_; }
   const StepReport& last() const { return last_; }
   // Particles (indices) named by the last NumericalError, e.g. those with a NaN velocity; and,
@@ -151,7 +155,15 @@ class Simulation {
   std::vector<Real> offender_values_;
   int courant_over_ = 0;
   std::vector<Real> n_start_;
-  std::vector<Vec<D>> acc_, x_old_;
+  std::vector<Vec<D>> acc_;
+  // The step-start neighbours (step 1): the last step's list at x*, its distances taken again at
+  // x^n, while no particle has moved far enough since to bring in a pair the list lacks whose
+  // weight could reach numerics.neighbor_reuse_weight; otherwise a new search. x_listed_: the
+  // positions the list was searched at (empty: no list to reuse, e.g. after particles were
+  // removed).
+  void neighbors_at_step_start();
+  std::vector<Vec<D>> x_listed_;
+  long searches_ = 0, reuses_ = 0;
   NeighborSearch<D> search_;
   typename models::Collision<D>::Scratch collision_ws_;  // the collision phase's storage
   NeighborList nl_;

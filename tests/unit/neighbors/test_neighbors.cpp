@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cstring>
+#include <iostream>
+#include <limits>
 
 #include "../lattice.hpp"
 #include "talus/core/parallel.hpp"
+#include "talus/kernel/weight.hpp"
 #include "talus/neighbors/compact_run.hpp"
 #include "talus/neighbors/neighbor_list.hpp"
 
@@ -160,4 +163,63 @@ TEST(NeighborSearch, VectorCompactionKeepsThePortableLoopsCandidatesBitForBit) {
     GTEST_SKIP() << "no AVX-512 on this CPU (or TALUS_SIMD=off)";
   expect_vector_compaction_equals_portable<2>(0.3);
   expect_vector_compaction_equals_portable<3>(0.5);
+}
+
+namespace {
+// A list built at x0 and kept while every particle moves by up to d (random directions and
+// lengths): its distances taken again at the new positions are the true ones, and every pair of
+// a new search that it lacks weighs less than kernel::weight_bound_after_move of the largest
+// displacement (the step-start list of Simulation, numerics.neighbor_reuse_weight).
+template <int D>
+void check_kept_list(Index count, Real radius, Real d, unsigned seed) {
+  const auto x0 = test::random_points<D>(count, 1.0, seed);
+  NeighborSearch<D> s;
+  NeighborList kept, fresh;
+  s.build(x0, radius, kept);
+  auto x1 = x0;
+  const auto step = test::random_points<D>(count, 2.0, seed + 1);  // in [0, 2)^D
+  for (size_t i = 0; i < x1.size(); ++i) {
+    Vec<D> v = step[i] - Vec<D>::Ones();
+    if (v.norm() > 1.0) v /= v.norm();  // (length up to 1, denser near 1 in 3D)
+    x1[i] += d * v;
+  }
+  const Real moved = largest_displacement(x0, x1);
+  ASSERT_LE(moved, d * (1 + 1e-12));
+  ASSERT_GT(moved, 0.9 * d);
+  refresh_distances(kept, x1);
+  for (Index i = 0; i < kept.rows(); ++i)
+    for (Index k = kept.begin(i); k < kept.end(i); ++k)
+      ASSERT_EQ(kept.r2[k], (x1[kept.index[k]] - x1[i]).squaredNorm()) << "row " << i;
+  s.build(x1, radius, fresh);
+  const Real bound = kernel::weight_bound_after_move(moved, radius);
+  Real worst = 0.0;
+  int missing = 0;
+  for (Index i = 0; i < fresh.rows(); ++i) {
+    std::vector<Index> have(kept.index.begin() + kept.begin(i), kept.index.begin() + kept.end(i));
+    std::sort(have.begin(), have.end());
+    for (Index k = fresh.begin(i); k < fresh.end(i); ++k)
+      if (!std::binary_search(have.begin(), have.end(), fresh.index[k])) {
+        ++missing;
+        worst = std::max(worst, kernel::weight_r2(fresh.r2[k], radius * radius));
+      }
+  }
+  std::cout << D << "D, " << count << " points, d = " << d / radius << " re: " << missing
+            << " pairs missing, the heaviest " << worst << " against the bound " << bound << "\n";
+  EXPECT_GT(missing, 0) << "nothing came into range: the bound was not put to the test";
+  EXPECT_LT(worst, bound);
+}
+}  // namespace
+
+TEST(NeighborSearch, AKeptListLacksOnlyPairsLighterThanTheBoundOfTheLargestMove) {
+  check_kept_list<2>(4000, 0.04, 0.02 * 0.04, 21);
+  check_kept_list<2>(4000, 0.04, 0.1 * 0.04, 22);
+  check_kept_list<3>(6000, 0.08, 0.05 * 0.08, 23);
+}
+
+TEST(NeighborSearch, LargestDisplacementIsInfiniteForAPositionThatIsNot) {
+  std::vector<Vec<2>> a(3, Vec<2>::Zero()), b = a;
+  b[1] = Vec<2>(3.0, 4.0);
+  EXPECT_EQ(largest_displacement(a, b), 5.0);
+  b[2][0] = std::numeric_limits<Real>::quiet_NaN();
+  EXPECT_EQ(largest_displacement(a, b), std::numeric_limits<Real>::infinity());
 }
