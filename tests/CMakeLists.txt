@@ -61,7 +61,8 @@ add_test(NAME cli.restart
                  ${CMAKE_SOURCE_DIR}/cases/hydrostatic/case.yaml)
 set_tests_properties(cli.restart PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
 add_test(NAME cli.repose
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_repose.sh $<TARGET_FILE:talus>)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_repose.sh $<TARGET_FILE:talus>
+                 ${CMAKE_SOURCE_DIR}/scripts/wedge_case.py)
 set_tests_properties(cli.repose PROPERTIES LABELS "cli;short" ENVIRONMENT ${TALUS_TEST_ENV})
 add_test(NAME cli.wedge_case
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_wedge_case.sh $<TARGET_FILE:talus>

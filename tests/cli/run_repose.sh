@@ -1,47 +1,16 @@
 #!/usr/bin/env bash
 # `talus repose` on one and on several output folders: two staircase wedges of soil (lattice
-# columns 2 l0 wide, l0 = 10 mm, 0.20 m high at the wall) at slopes of 1 and 1/2 (45 and 26.6
-# degrees) measured after one step; with both folders it also prints their median (for two
+# columns l0 = 10 mm wide, 0.20 m high at the wall, scripts/wedge_case.py) at slopes of 1 and 1/2
+# (45 and 26.6 degrees) measured after one step; with both folders it also prints their median (for two
 # runs the mean of the two angles) and range, and a missing folder among several is an error.
 set -u
 talus=$1
+script=$2
 source "$(dirname "$0")/check_lib.sh"
 
-wedge_case() {  # wedge_case FILE DROP: a column 0.02 m wide every 0.02 m, each DROP m lower
-  {
-    cat <<'YAML'
-name: wedge
-dimension: 2
-particle_spacing: 0.01
-gravity: [0.0, -9.81]
-domain:
-  min: [-0.05, -0.05]
-  max: [0.50, 0.40]
-time:
-  end: 1.0
-  output_interval: 0.5
-materials:
-  - name: soil
-    kind: solid
-    density: 1000.0
-    friction_coefficient: 0.8
-  - name: tank
-    kind: wall
-geometry:
-  tanks:
-    - material: tank
-      min: [0.0, 0.0]
-      max: [0.45, 0.3]
-      wall_layers: 1
-      dummy_layers: 2
-  blocks:
-YAML
-    awk -v drop="$2" 'BEGIN { for (k = 0; 0.20 - k * drop > 0.005; ++k) {
-      printf "    - material: soil\n      min: [%.2f, 0.0]\n      max: [%.2f, %.3f]\n", 0.02 * k, 0.02 * (k + 1), 0.20 - k * drop } }'
-  } > "$1"
-}
-wedge_case "$tmp/steep.yaml" 0.02
-wedge_case "$tmp/gentle.yaml" 0.01
+# scripts/wedge_case.py: one column of l0 = 10 mm every l0, tan(theta) = ratio x mu.
+/usr/bin/python3 "$script" --mu 0.8 --ratio 1.25 --spacing 0.01 --end 1 > "$tmp/steep.yaml"
+/usr/bin/python3 "$script" --mu 0.8 --ratio 0.625 --spacing 0.01 --end 1 > "$tmp/gentle.yaml"
 "$talus" run "$tmp/steep.yaml" --out "$tmp/steep" --force -q --max-steps 1 -j 1
 check "steep wedge runs" "[ $? -eq 0 ]"
 "$talus" run "$tmp/gentle.yaml" --out "$tmp/gentle" --force -q --max-steps 1 -j 1
