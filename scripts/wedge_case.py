@@ -35,8 +35,8 @@ def main():
                     help="random offset of each particle, in l0 (geometry.blocks.N.jitter)")
     ap.add_argument("--end", type=positive, default=2.0, help="end time, s")
     a = ap.parse_args()
-    if a.jitter < 0 or a.jitter >= 0.5:
-        ap.error(f"--jitter must be in [0, 0.5) l0, got {a.jitter}")
+    if not (0 <= a.jitter <= 0.25):  # (talus's range of geometry.blocks.N.jitter; NaN fails)
+        ap.error(f"--jitter must be in [0, 0.25] l0, got {a.jitter}")
     length = a.height / (a.ratio * a.mu)
     tank_width = 1.5
     if length > tank_width:
@@ -45,15 +45,20 @@ def main():
     if a.height < 2 * a.spacing:
         ap.error("--height must be at least two particle spacings")
     l0 = a.spacing
-    out = [f"""# A solid wedge against the left wall: tan(theta) = {a.ratio} x mu = {a.ratio * a.mu:.4f}
-# ({math.degrees(math.atan(a.ratio * a.mu)):.2f} deg), written by scripts/wedge_case.py.
+    if length < l0:
+        ap.error(f"the wedge is {length:.4f} m long, shorter than one particle spacing: "
+                 "lower --ratio or raise --height")
+    margin = max(0.05, 4 * l0)  # the tank's wall and dummy layers, 3 l0, inside the domain
+    tan = a.ratio * a.mu
+    out = [f"""# A solid wedge against the left wall: tan(theta) = {a.ratio} x mu = {tan:.4f}
+# ({math.degrees(math.atan(tan)):.2f} deg), written by scripts/wedge_case.py.
 name: wedge
 dimension: 2
 particle_spacing: {l0}             # m
 gravity: [0.0, -9.81]              # m/s^2
 domain:                            # m
-  min: [-0.05, -0.05]
-  max: [{tank_width + 0.05}, {a.height + 0.4}]
+  min: [{-margin}, {-margin}]
+  max: [{tank_width + margin}, {a.height + 0.4}]
 time:
   end: {a.end}                         # s
   output_interval: {a.end / 4}       # s

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # `talus repose` on one and on several output folders: two staircase wedges of soil (lattice
-# columns l0 = 10 mm wide, 0.20 m high at the wall, scripts/wedge_case.py) at slopes of 1 and 1/2
-# (45 and 26.6 degrees) measured after one step; with both folders it also prints their median (for two
-# runs the mean of the two angles) and range, and a missing folder among several is an error.
+# columns l0 = 10 mm wide, 0.20 m high at the wall, scripts/wedge_case.py) at slopes of 1 and
+# 1/2 (45 and 26.6 degrees) measured after one step; with both folders it also prints their
+# median (for two runs the mean of the two angles) and range, and a missing folder among
+# several is an error.
 set -u
 talus=$1
 script=$2

@@ -25,7 +25,8 @@ check "the soil's friction coefficient is 0.4 (got $mu)" "[ \"$mu\" = 0.4 ]"
 "$py" "$script" --mu 0.4 --ratio 1.25 --spacing 0.01 --jitter 0.1 > "$tmp/j.yaml"
 blocks=$(grep -c -- '- material: soil' "$tmp/j.yaml")
 jittered=$(grep -c 'jitter: 0.1' "$tmp/j.yaml")
-check "every block jittered ($jittered of $blocks)" "[ $blocks -gt 10 ] && [ $jittered -eq $blocks ]"
+check "every block jittered ($jittered of $blocks)" \
+  "[ $blocks -gt 10 ] && [ $jittered -eq $blocks ]"
 "$talus" check "$tmp/j.yaml" > /dev/null 2>&1
 check "talus check accepts the jittered one" "[ $? -eq 0 ]"
 
@@ -34,6 +35,14 @@ check "a wedge longer than the tank: exit 2" "[ $? -eq 2 ]"
 check "... saying so" "grep -q 'longer than the 1.5 m tank' $tmp/long.err"
 "$py" "$script" --mu -0.4 --ratio 1.0 > /dev/null 2> "$tmp/neg.err"
 check "a negative friction coefficient: exit 2" "[ $? -eq 2 ] && grep -q 'positive' $tmp/neg.err"
-"$py" "$script" --mu 0.4 --ratio 1.0 --jitter 0.6 > /dev/null 2> "$tmp/jit.err"
-check "a jitter of 0.6 l0: exit 2" "[ $? -eq 2 ] && grep -q 'jitter' $tmp/jit.err"
+"$py" "$script" --mu 0.4 --ratio 1.0 --jitter 0.3 > /dev/null 2> "$tmp/jit.err"
+check "a jitter of 0.3 l0 (talus takes up to 0.25): exit 2" \
+  "[ $? -eq 2 ] && grep -q 'jitter' $tmp/jit.err"
+"$py" "$script" --mu 0.4 --ratio 1.0 --jitter nan > /dev/null 2> "$tmp/nan.err"
+check "a jitter of nan: exit 2" "[ $? -eq 2 ] && grep -q 'jitter' $tmp/nan.err"
+"$py" "$script" --mu 10 --ratio 10 > /dev/null 2> "$tmp/short.err"
+check "a wedge shorter than l0: exit 2" "[ $? -eq 2 ] && grep -q 'shorter' $tmp/short.err"
+"$py" "$script" --mu 0.4 --ratio 1.25 --spacing 0.02 > "$tmp/coarse.yaml"
+"$talus" check "$tmp/coarse.yaml" > /dev/null 2>&1
+check "l0 = 20 mm: talus check accepts it (the walls inside the domain)" "[ $? -eq 0 ]"
 finish

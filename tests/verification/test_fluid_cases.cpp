@@ -168,6 +168,13 @@ TEST(DamBreak, Fluid2StepStartNeighbourListReusedUpToRoundOff) {
   EXPECT_EQ(fresh->neighbor_searches(), 2 * steps + 1);  // (one more for the initial density)
   EXPECT_GT(kept->neighbor_reuses(), 0.8 * steps);
   EXPECT_EQ(kept->neighbor_searches() + kept->neighbor_reuses(), 2 * steps + 1);
+  // A bound no step's displacement meets (the largest is about 1e-3 l0 a step here): only the
+  // first step, which starts where the initial list was searched, reuses; every other step
+  // searches, and the run is a new search's every step bit for bit.
+  const auto strict = run(1e-30);
+  EXPECT_EQ(strict->neighbor_reuses(), 1);
+  for (Index i = 0; i < fresh->particles().size(); ++i)
+    ASSERT_EQ(strict->particles().x[i], fresh->particles().x[i]) << "particle " << i;
   const auto& a = kept->particles();
   const auto& b = fresh->particles();
   ASSERT_EQ(a.size(), b.size());

@@ -496,6 +496,7 @@ TEST(CaseReader, TimeAndOutputIntervalAreChecked) {
 TEST(CaseReader, NumericsRangesAreChecked) {
   const auto m = errors(kValid + R"(numerics:
   influence_radius: 1.0
+  neighbor_reuse_weight: 0.02
   source_gamma: -0.1
   compressibility: -1
   pmin_weight: 1.5
@@ -513,12 +514,12 @@ TEST(CaseReader, NumericsRangesAreChecked) {
   ppe_tolerance: 1
   ppe_max_iterations: 0
 )");
-  EXPECT_EQ(m.size(), 16u) << all(m);
+  EXPECT_EQ(m.size(), 17u) << all(m);
   for (const std::string key :
-       {"influence_radius", "source_gamma", "compressibility", "pmin_weight", "gradient_floor",
-        "surface_beta", "surface_beta_count", "stabilising_viscosity", "collision_distance",
-        "restitution", "courant", "viscous_number", "dt_min", "dt_fixed", "ppe_tolerance",
-        "ppe_max_iterations"}) {
+       {"influence_radius", "neighbor_reuse_weight", "source_gamma", "compressibility",
+        "pmin_weight", "gradient_floor", "surface_beta", "surface_beta_count",
+        "stabilising_viscosity", "collision_distance", "restitution", "courant", "viscous_number",
+        "dt_min", "dt_fixed", "ppe_tolerance", "ppe_max_iterations"}) {
     EXPECT_ERROR(m, "numerics." + key + ": found");
   }
   EXPECT_ERROR(m, "numerics.dt_min: found '1e-07', expected a number < numerics.dt_max");
