@@ -18,6 +18,8 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
   if (n == 0) {
     out.index.clear();
     out.r2.clear();
+    sorted_.clear();
+    xs_.clear();
     return;
   }
 
@@ -233,14 +235,21 @@ void NeighborSearch<D>::build(const std::vector<Vec<D>>& x, Real radius, Neighbo
 }
 
 template <int D>
-Real largest_displacement(const std::vector<Vec<D>>& from, const std::vector<Vec<D>>& to) {
-  if (from.size() != to.size())
-    throw std::invalid_argument("largest_displacement: two position sets of different sizes");
-  const Real d2 = par::max(static_cast<Index>(to.size()), [&](Index i) -> Real {
-    const Vec<D> dx = to[static_cast<size_t>(i)] - from[static_cast<size_t>(i)];
+Real NeighborSearch<D>::largest_displacement(const std::vector<Vec<D>>& x) const {
+  if (x.size() != xs_.size()) return std::numeric_limits<Real>::infinity();
+  // (xs_ holds the last build's positions in cell order, sorted_ their particles.)
+  const Real d2 = par::max(static_cast<Index>(xs_.size()), [&](Index s) -> Real {
+    const Vec<D> dx = x[static_cast<size_t>(sorted_[s])] - xs_[static_cast<size_t>(s)];
     return dx.allFinite() ? dx.squaredNorm() : std::numeric_limits<Real>::infinity();
   });
   return std::sqrt(d2);
+}
+
+template <int D>
+std::vector<Vec<D>> NeighborSearch<D>::built_positions() const {
+  std::vector<Vec<D>> x(xs_.size());
+  for (size_t s = 0; s < xs_.size(); ++s) x[static_cast<size_t>(sorted_[s])] = xs_[s];
+  return x;
 }
 
 template <int D>
@@ -275,8 +284,6 @@ NeighborList brute_force_neighbors(const std::vector<Vec<D>>& x, Real radius) {
 
 template class NeighborSearch<2>;
 template class NeighborSearch<3>;
-template Real largest_displacement<2>(const std::vector<Vec<2>>&, const std::vector<Vec<2>>&);
-template Real largest_displacement<3>(const std::vector<Vec<3>>&, const std::vector<Vec<3>>&);
 template void refresh_distances<2>(NeighborList&, const std::vector<Vec<2>>&);
 template void refresh_distances<3>(NeighborList&, const std::vector<Vec<3>>&);
 template NeighborList brute_force_neighbors<2>(const std::vector<Vec<2>>&, Real);

@@ -26,6 +26,12 @@ template <int D>
 class NeighborSearch {
  public:
   void build(const std::vector<Vec<D>>& x, Real radius, NeighborList& out);
+  // Since the last build: the largest distance any particle has moved to positions x (the same
+  // particles, in the same order), m; infinity when a position is not finite or x holds another
+  // number of particles.
+  Real largest_displacement(const std::vector<Vec<D>>& x) const;
+  // The positions of the last build, in particle order (empty before the first).
+  std::vector<Vec<D>> built_positions() const;
 
  private:
   std::vector<Index> cell_of_;                 // cell of each particle
@@ -38,11 +44,6 @@ class NeighborSearch {
   std::vector<std::vector<Index>> cursor_;  // per-thread counts, then cursors, per cell (threads)
   std::vector<Index> part_;                 // per-thread sums between the phases of a build
 };
-
-// The largest distance any particle has moved from positions `from` to `to` (the same particles,
-// in the same order), m; infinity when a position is not finite.
-template <int D>
-Real largest_displacement(const std::vector<Vec<D>>& from, const std::vector<Vec<D>>& to);
 
 // The squared distance of every pair of nl taken again at positions x (the same particles as the
 // list's); the rows keep their pairs, also those now beyond the radius the list was built with.

@@ -64,27 +64,24 @@ Simulation<D>::Simulation(const config::Case& c) : case_cfg_(c) {
   dt_ = choose_dt(0.0);
   derived_.first_dt = dt_;
   // Initial number density (for the step-start source of the first step) and diagnostics.
-  search_.build(ps_.x, re_, nl_);
+  search_.build(ps_.x, re_, nl_);  // (the first step starts where this list was searched)
   ++searches_;
-  x_listed_ = ps_.x;  // (the first step starts where this list was searched)
   const auto s = support(nl_);
   par::for_each(ps_.size(),
                 [&](Index i) { ps_.n[i] = ops::number_density(s, i, [](Index) { return true; }); });
 }
 
-// A pair missing from the list was at least re apart where it was searched, so it weighs less
-// than kernel::weight_bound_after_move(d) now (d: the largest displacement since). The pairs the
-// list holds have their distances taken again, and those now beyond re weigh 0.
+// nl_ holds the pairs of search_'s last search (refresh_distances changes only their distances).
+// A pair missing from it was at least re apart there, so it weighs less than
+// kernel::weight_bound_after_move(d) now (d: the largest displacement since; infinite when the
+// particles are no longer as many as the search's, e.g. after lost ones were removed). The pairs
+// the list holds have their distances taken again, and those now beyond re weigh 0.
 template <int D>
 void Simulation<D>::neighbors_at_step_start() {
-  const Index n = ps_.size();
-  bool reuse = x_listed_.size() == static_cast<size_t>(n) && nl_.rows() == n;
-  if (reuse) {
-    const Real d = largest_displacement(x_listed_, ps_.x);
-    reuse = d < 0.5 * re_ &&
-            kernel::weight_bound_after_move(d, re_) < case_cfg_.numerics.neighbor_reuse_weight;
-  }
-  x_listed_.clear();
+  const Real d = nl_.rows() == ps_.size() ? search_.largest_displacement(ps_.x)
+                                          : std::numeric_limits<Real>::infinity();
+  const bool reuse = d < 0.5 * re_ && kernel::weight_bound_after_move(d, re_) <
+                                          case_cfg_.numerics.neighbor_reuse_weight;
   if (reuse) {
     refresh_distances(nl_, ps_.x);
     ++reuses_;
@@ -340,7 +337,6 @@ StepReport Simulation<D>::advance(Real until) {
   t0 = Clock::now();
   search_.build(ps_.x, re_, nl_);
   ++searches_;
-  x_listed_ = ps_.x;
   times_.neighbors += since(t0);  // s refers to nl_ and x, now at x*
 
   // 4. Collisions.
@@ -457,8 +453,7 @@ StepReport Simulation<D>::advance(Real until) {
     trouble(num.on_lost_particles, "lost_particles", m.str(), rep);
   }
   if (lost > 0) {
-    ps_.compact(keep);
-    x_listed_.clear();  // (the list's indices are those before)
+    ps_.compact(keep);  // (the next step searches: the list's particles are those before)
     u_prev_.clear();
     accel_prev_.clear();
     pressure_acc_.clear();
@@ -508,7 +503,7 @@ SimState<D> Simulation<D>::state() const {
   s.pressure_acc = pressure_acc_;
   s.friction_keys = friction_.memory().key;
   s.friction_forces = friction_.memory().force;
-  s.x_listed = x_listed_;
+  s.x_listed = search_.built_positions();
   return s;
 }
 
@@ -518,13 +513,10 @@ void Simulation<D>::restore(const SimState<D>& s) {
     if (m < 0 || static_cast<size_t>(m) >= case_cfg_.materials.size())
       throw std::invalid_argument("restore: a particle's material is not in this case");
   ps_ = s.particles;
-  // The list the run would start its next step from: searched again where it was searched.
-  x_listed_.clear();
-  if (!s.x_listed.empty() && s.x_listed.size() == ps_.x.size()) {
-    search_.build(s.x_listed, re_, nl_);
-    ++searches_;
-    x_listed_ = s.x_listed;
-  }
+  // The list the run would start its next step from: searched again where it was searched (or,
+  // without those positions, where the particles are).
+  search_.build(s.x_listed.size() == ps_.x.size() ? s.x_listed : ps_.x, re_, nl_);
+  ++searches_;
   ppe_.drop_multigrid();
   time_ = s.time;
   dt_ = s.dt;

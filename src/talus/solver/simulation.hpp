@@ -158,11 +158,8 @@ class Simulation {
   std::vector<Vec<D>> acc_;
   // The step-start neighbours (step 1): the last step's list at x*, its distances taken again at
   // x^n, while no particle has moved far enough since to bring in a pair the list lacks whose
-  // weight could reach numerics.neighbor_reuse_weight; otherwise a new search. x_listed_: the
-  // positions the list was searched at (empty: no list to reuse, e.g. after particles were
-  // removed).
+  // weight could reach numerics.neighbor_reuse_weight; otherwise a new search.
   void neighbors_at_step_start();
-  std::vector<Vec<D>> x_listed_;
   long searches_ = 0, reuses_ = 0;
   NeighborSearch<D> search_;
   typename models::Collision<D>::Scratch collision_ws_;  // the collision phase's storage

@@ -183,7 +183,8 @@ void check_kept_list(Index count, Real radius, Real d, unsigned seed) {
     if (v.norm() > 1.0) v /= v.norm();  // (length up to 1, denser near 1 in 3D)
     x1[i] += d * v;
   }
-  const Real moved = largest_displacement(x0, x1);
+  ASSERT_EQ(s.built_positions(), x0);
+  const Real moved = s.largest_displacement(x1);
   ASSERT_LE(moved, d * (1 + 1e-12));
   ASSERT_GT(moved, 0.9 * d);
   refresh_distances(kept, x1);
@@ -217,9 +218,14 @@ TEST(NeighborSearch, AKeptListLacksOnlyPairsLighterThanTheBoundOfTheLargestMove)
 }
 
 TEST(NeighborSearch, LargestDisplacementIsInfiniteForAPositionThatIsNot) {
-  std::vector<Vec<2>> a(3, Vec<2>::Zero()), b = a;
-  b[1] = Vec<2>(3.0, 4.0);
-  EXPECT_EQ(largest_displacement(a, b), 5.0);
+  std::vector<Vec<2>> a{Vec<2>(0.0, 0.0), Vec<2>(1.0, 0.0), Vec<2>(0.0, 1.0)}, b = a;
+  NeighborSearch<2> s;
+  NeighborList nl;
+  s.build(a, 1.5, nl);
+  b[1] += Vec<2>(3.0, 4.0);
+  EXPECT_EQ(s.largest_displacement(b), 5.0);
   b[2][0] = std::numeric_limits<Real>::quiet_NaN();
-  EXPECT_EQ(largest_displacement(a, b), std::numeric_limits<Real>::infinity());
+  EXPECT_EQ(s.largest_displacement(b), std::numeric_limits<Real>::infinity());
+  b.pop_back();  // another number of particles than the search's
+  EXPECT_EQ(s.largest_displacement(b), std::numeric_limits<Real>::infinity());
 }
