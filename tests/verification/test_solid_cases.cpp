@@ -119,7 +119,10 @@ TEST(SolidCollapse, WallSideMovesFarLessThanFreeSide) {
 // member, whose top bin is a strip of particles left on the wall: a member's height is not a
 // robust measure, the median is. The deposit is a straight slope (the repose analysis's own
 // test: r^2 >= 0.95 over at least 5 points) in at least two of solid2's three members: its
-// members had r^2 0.957-0.979 (five, IC(0)) and 0.968-0.980 (three, multigrid) at 4 s.
+// members had r^2 0.957-0.979 (five, IC(0)) and 0.968-0.980 (three, multigrid) at 4 s. With the
+// lateral load of session 22 (lateral_load 0.5): solid2 11.2 / 14.8 / 14.3 degrees, r^2 0.885 /
+// 0.980 / 0.971, height 0.150-0.224 m, toe 0.515-0.575 m; solid1 3.2-3.7 degrees, height
+// 0.084-0.100 m.
 TEST(SolidCollapse, AngleAndHeightIncreaseAndRunoutDecreasesWithFriction) {
   for (const auto* e : {&solid1(), &solid2()})
     for (const auto& c : *e) {

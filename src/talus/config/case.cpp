@@ -333,6 +333,8 @@ void check_numerics(const Numerics& n, Checks& ck) {
     ck.need(f.contact_distance > 0.0 && f.contact_distance <= n.re_over_l0,
             p + "friction.contact_distance", f.contact_distance,
             "a number in (0, re/l0] (times l0)");
+  ck.need(f.lateral_load >= 0.0 && f.lateral_load <= 1.0, p + "friction.lateral_load",
+          f.lateral_load, "a number in [0, 1]");
   if (f.iterations < 1 || f.iterations > 1000) {
     ck.add(p + "friction.iterations", std::to_string(f.iterations), "an integer in [1, 1000]");
   }

@@ -113,6 +113,10 @@ struct Friction {
   int iterations = 20;                             // projected Gauss-Seidel sweeps per step
   PairLoad pair_load = PairLoad::Isotropic;
   double contact_distance = 1.5;  // -, times l0: pairs closer than this carry weight (contacts)
+  // -, K of pair_load isotropic and pressure: a contact at theta to the horizontal carries the
+  // stress times sin^2(theta) + K cos^2(theta) (1: every contact the same; 0: no lateral
+  // stress). Not used (and not accepted in a case) with upper and average.
+  double lateral_load = 0.5;
   FrictionOrdering ordering = FrictionOrdering::Height;  // sweep order of the pairs
   bool warm_start = true;  // start each step's sweeps from the last step's pair forces
   bool operator==(const Friction&) const = default;

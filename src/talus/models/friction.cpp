@@ -133,8 +133,11 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
 
   const auto mode = par.options.pair_load;
   const bool isotropic = mode == config::PairLoad::Isotropic || mode == config::PairLoad::Pressure;
-  // S_i: sum of sin^2(theta) (sin(theta) for the isotropic loads) over the solid/wall contacts
-  // below solid particle i.
+  // sin^2(theta) + K cos^2(theta): the share of the stress a contact at theta carries.
+  const Real K = isotropic ? par.options.lateral_load : 1.0;
+  auto lateral = [K](Real sn) { return K == 1.0 ? Real(1) : sn * sn + K * (1 - sn * sn); };
+  // S_i: sum of sin^2(theta) (sin(theta) times that share for the isotropic loads) over the
+  // solid/wall contacts below solid particle i.
   support_.assign(static_cast<size_t>(n), 0.0);
   par::for_each(n, [&](Index i) {
     if (kind[i] != Kind::Solid) return;
@@ -144,7 +147,7 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
       if (!takes_friction(kind[j]) || nl.r2[k] >= contact2) continue;
       const Vec<D> r = x[j] - x[i];
       const Real sn = r.dot(up) / std::sqrt(nl.r2[k]);
-      if (sn < -flat) s += isotropic ? -sn : sn * sn;  // j below i
+      if (sn < -flat) s += isotropic ? -sn * lateral(sn) : sn * sn;  // j below i
     }
     support_[i] = s;
   });
@@ -161,7 +164,8 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
           for (int c = (D == 3 ? -m : 0); c <= (D == 3 ? m : 0); ++c) {
             const Real dz = D == 3 ? c : b;
             const Real r2 = a * a + b * b + (D == 3 ? c * c : 0);
-            if (dz < 0 && r2 * par.l0 * par.l0 < contact2) s_lat += -dz / std::sqrt(r2);
+            const Real sn = -dz / std::sqrt(r2);
+            if (dz < 0 && r2 * par.l0 * par.l0 < contact2) s_lat += sn * lateral(sn);
           }
       for (Index i = 0; i < n; ++i)
         if (takes_friction(kind[i]))
@@ -191,10 +195,10 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
         // a wall is not pressed onto it by its own weight). With the pressure, the mean.
         const bool both = kind[i] == Kind::Solid && kind[j] == Kind::Solid;
         if (both || mode == config::PairLoad::Pressure) {
-          load = 0.5 * (stress_[i] + stress_[j]);
+          load = 0.5 * (stress_[i] + stress_[j]) * lateral(sn);
         } else {
           const bool wall_below = kind[i] == Kind::Solid ? sn < -flat : sn > flat;
-          if (wall_below) load = kind[i] == Kind::Solid ? stress_[i] : stress_[j];
+          if (wall_below) load = (kind[i] == Kind::Solid ? stress_[i] : stress_[j]) * lateral(sn);
         }
       } else if (contact && std::abs(sn) > flat) {
         const Index upper = sn > 0 ? j : i;  // the particle carried by this pair

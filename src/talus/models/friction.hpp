@@ -12,12 +12,14 @@
 // floor tilted by beta starts to slide at tan(beta) = mu (the pair loads of a particle add up to
 // its weight, and the horizontal share of each pair is sin(theta)).
 //
-// pair_load isotropic / pressure: every contact (also side by side) carries the same normal load
-// N_ij = (s_i + s_j)/2, with s_i = W_i / sum over the contacts below i of sin(theta) (isotropic:
-// the overburden; on a floor the loads of the supports again add up to the weight) or
+// pair_load isotropic / pressure: every contact (also side by side) carries the stress tensor
+// s (e_v e_v + K e_h e_h) resolved on it, N_ij = (s_i + s_j)/2 (sin^2(theta) + K cos^2(theta)),
+// with K = lateral_load (default 0.5; 1 = the same load on every contact) and s_i = W_i / S_i,
+// S_i the sum over the contacts below i of sin(theta) times that share (isotropic: the
+// overburden; on a floor the loads of the supports again add up to the weight) or
 // s_i = max(P_i, 0) / (l0 S_lattice) (pressure: the PPE pressure as the contact stress; S_lattice
-// is that sum on the initial lattice). Side-by-side contacts then resist shear on vertical
-// planes too, as an isotropic-pressure Coulomb material does.
+// is that sum on the initial lattice). Side-by-side contacts then resist shear on vertical planes
+// too, as a Coulomb material with lateral stress K times the vertical one does.
 //
 // Static limit: the friction acts as velocity-level pair impulses J_ij (momentum per volume)
 // along the relative tangential velocity, found by projected Gauss-Seidel sweeps: each sweep

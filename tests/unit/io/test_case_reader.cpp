@@ -771,7 +771,8 @@ TEST(CaseReader, ResolvedYamlFillsEveryDefault) {
                                  "    stage: corrected\n",
                                  "    iterations: 20\n",
                                  "    pair_load: isotropic\n",
-                                 "    contact_distance: 1.5\n"}) {
+                                 "    contact_distance: 1.5\n",
+                                 "    lateral_load: 0.5\n"}) {
     EXPECT_NE(y.find(line), std::string::npos) << "missing '" << line << "' in\n" << y;
   }
   EXPECT_EQ(y.find("dt_fixed"), std::string::npos) << y;  // unset optional, no default
@@ -875,6 +876,29 @@ TEST(CaseReader, FrictionRangesAreChecked) {
       errors(kValid + "numerics:\n  friction:\n    strip_half_width: 2\n    iterations: 1\n")
           .empty());
   EXPECT_TRUE(errors(kValid + "numerics:\n  friction:\n    iterations: 1000\n").empty());
+  // lateral_load: a ratio in [0, 1], and not with the loads that have no side-by-side load
+  // (nothing silently unused).
+  for (const char* k : {"-0.1", "1.5"}) {
+    m = errors(kValid + "numerics:\n  friction:\n    lateral_load: " + k + "\n");
+    ASSERT_EQ(m.size(), 1u) << all(m);
+    EXPECT_ERROR(m, std::string("case.yaml:36: numerics.friction.lateral_load: found '") + k +
+                        "', expected a number in [0, 1]");
+  }
+  m = errors(kValid + "numerics:\n  friction:\n    pair_load: upper\n    lateral_load: 0.5\n");
+  ASSERT_EQ(m.size(), 1u) << all(m);
+  EXPECT_ERROR(m,
+               "case.yaml:37: numerics.friction.lateral_load: found '0.5', expected no "
+               "lateral_load with pair_load upper or average");
+  EXPECT_TRUE(
+      errors(kValid + "numerics:\n  friction:\n    pair_load: pressure\n    lateral_load: 0\n")
+          .empty());
+  for (const char* k : {"0", "1"})
+    EXPECT_TRUE(errors(kValid + "numerics:\n  friction:\n    lateral_load: " + k + "\n").empty())
+        << k;
+  EXPECT_DOUBLE_EQ(
+      parse_case_string(kValid + "numerics:\n  friction:\n    lateral_load: 0.25\n", "case.yaml")
+          .numerics.friction.lateral_load,
+      0.25);
 }
 
 TEST(CaseReader, SettleIsOnWhenPresentAndTakesItsDefaults) {
@@ -962,6 +986,8 @@ settle:
 )",
                                    "case.yaml");
   EXPECT_EQ(round_trip(c), c) << resolved_yaml(c);
+  // pair_load average has no lateral_load to write.
+  EXPECT_EQ(resolved_yaml(c).find("lateral_load"), std::string::npos) << resolved_yaml(c);
   // An empty settle section round-trips as on, with its defaults written out.
   const Case s = parse_case_string(kValid + "settle:\n", "case.yaml");
   const std::string y = resolved_yaml(s);

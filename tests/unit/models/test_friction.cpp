@@ -307,6 +307,46 @@ TEST(Friction, ZeroNormalLoadGivesNoFriction) {
   EXPECT_DOUBLE_EQ(u[0][0], 0.5);
 }
 
+// lateral_load K: with pair_load isotropic a contact at theta to the horizontal carries the
+// stress times sin^2(theta) + K cos^2(theta). Two solids side by side, each on a wall particle
+// directly below (contacts up to 1.2 l0: no diagonal ones). Sliding one of them up past the
+// other meets the side contact's capacity, mu K W dt (W its weight and p_h); sliding it
+// sideways on its support meets mu W dt whatever K, since the support is vertical.
+TEST(Friction, LateralLoadScalesOnlyTheSideBySideContacts) {
+  const double l0 = 0.01, dt = 1e-3, rho = 1000.0, mu = 0.5, g = 9.81;
+  std::vector<Vec<2>> x0{Vec<2>(0.0, 0.0), Vec<2>(l0, 0.0), Vec<2>(0.0, -l0), Vec<2>(l0, -l0)};
+  std::vector<Kind> kind{Kind::Solid, Kind::Solid, Kind::Wall, Kind::Wall};
+  std::vector<Real> rhos(4, rho), mus(4, mu), ph{3 * rho * g, 3 * rho * g, 0.0, 0.0};
+  NeighborList nl;
+  NeighborSearch<2> search;
+  search.build(x0, 2.1 * l0, nl);
+  const double W = 4 * rho * g;  // three particles above each solid, plus its own weight
+  for (double K : {0.0, 0.3, 1.0}) {
+    models::FrictionParams par = params(config::Strip::Hat);
+    par.options.contact_distance = 1.2;
+    par.options.lateral_load = K;
+    par.options.warm_start = false;
+    const double v0 = 1.0;  // fast: every pair at its Coulomb limit
+    {
+      models::Friction<2> f;
+      std::vector<Vec<2>> x = x0, u(4, Vec<2>::Zero());
+      u[0] = Vec<2>(0.0, v0);
+      f.apply(nl, kind, rhos, mus, ph, nullptr, nullptr, Vec<2>(0.0, -g), par, dt, x, u);
+      // Each of the two solids changes by mu K W dt / rho; the supports are normal to it.
+      EXPECT_NEAR(v0 - u[0][1], mu * K * W * dt / rho, 1e-12) << "K = " << K;
+      EXPECT_NEAR(u[1][1], mu * K * W * dt / rho, 1e-12) << "K = " << K;
+    }
+    {
+      models::Friction<2> f;
+      std::vector<Vec<2>> x = x0, u(4, Vec<2>::Zero());
+      u[0] = Vec<2>(v0, 0.0);
+      f.apply(nl, kind, rhos, mus, ph, nullptr, nullptr, Vec<2>(0.0, -g), par, dt, x, u);
+      EXPECT_NEAR(v0 - u[0][0], mu * W * dt / rho, 1e-12) << "K = " << K;
+      EXPECT_NEAR(u[1][0], 0.0, 1e-15) << "K = " << K;  // the side contact: normal to it
+    }
+  }
+}
+
 // Warm start: a step remembers each pair's force by the two particle ids (the same key and the
 // same force whatever the particles' index order), and starting the next step from it changes
 // nothing that the sweeps have converged: slow sliding is still stopped, not reversed, although
