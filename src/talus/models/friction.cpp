@@ -164,8 +164,9 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
           for (int c = (D == 3 ? -m : 0); c <= (D == 3 ? m : 0); ++c) {
             const Real dz = D == 3 ? c : b;
             const Real r2 = a * a + b * b + (D == 3 ? c * c : 0);
+            if (dz >= 0 || r2 * par.l0 * par.l0 >= contact2) continue;
             const Real sn = -dz / std::sqrt(r2);
-            if (dz < 0 && r2 * par.l0 * par.l0 < contact2) s_lat += sn * lateral(sn);
+            s_lat += sn * lateral(sn);
           }
       for (Index i = 0; i < n; ++i)
         if (takes_friction(kind[i]))
