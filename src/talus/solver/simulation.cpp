@@ -78,8 +78,7 @@ Simulation<D>::Simulation(const config::Case& c) : case_cfg_(c) {
 // the list holds have their distances taken again, and those now beyond re weigh 0.
 template <int D>
 void Simulation<D>::neighbors_at_step_start() {
-  const Real d = nl_.rows() == ps_.size() ? search_.largest_displacement(ps_.x)
-                                          : std::numeric_limits<Real>::infinity();
+  const Real d = search_.largest_displacement(ps_.x);
   const bool reuse = d < 0.5 * re_ && kernel::weight_bound_after_move(d, re_) <
                                           case_cfg_.numerics.neighbor_reuse_weight;
   if (reuse) {
