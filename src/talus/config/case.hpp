@@ -101,6 +101,11 @@ enum class FrictionStage {
 // Normal load of a pair from the overburden: the paper's average of the two particles' p_h
 // (eq. 8), or the load the pair's upper particle carries (its p_h plus its own weight).
 enum class PairLoad { Average, Upper, Isotropic, Pressure };
+// The loads that put a stress on every contact, side by side ones too (and so take
+// Friction::lateral_load); upper and average load only the inclined contacts.
+constexpr bool loads_every_contact(PairLoad p) {
+  return p == PairLoad::Isotropic || p == PairLoad::Pressure;
+}
 // Order of the Gauss-Seidel friction sweeps: pairs by height, alternately up and down; or as
 // the neighbour list gives them (particle index order), always forward.
 enum class FrictionOrdering { Height, Index };

@@ -835,12 +835,12 @@ Case read_document(Context& cx, const YAML::Node& root, const std::string& text,
     f.optional("iterations", fr.iterations);
     f.optional("pair_load", fr.pair_load);
     f.optional("contact_distance", fr.contact_distance);
-    if (fr.pair_load == config::PairLoad::Upper || fr.pair_load == config::PairLoad::Average)
+    if (config::loads_every_contact(fr.pair_load))
+      f.optional("lateral_load", fr.lateral_load);
+    else
       f.forbid("lateral_load",
                "no lateral_load with pair_load upper or average (their side-by-side "
                "contacts carry no load)");
-    else
-      f.optional("lateral_load", fr.lateral_load);
     f.optional("ordering", fr.ordering);
     f.optional("warm_start", fr.warm_start);
   }
@@ -1177,8 +1177,7 @@ std::string resolved_yaml(const config::Case& c) {
   line(4, "iterations", text(fr.iterations));
   line(4, "pair_load", text(fr.pair_load));
   line(4, "contact_distance", text(fr.contact_distance));
-  if (fr.pair_load == config::PairLoad::Isotropic || fr.pair_load == config::PairLoad::Pressure)
-    line(4, "lateral_load", text(fr.lateral_load));
+  if (config::loads_every_contact(fr.pair_load)) line(4, "lateral_load", text(fr.lateral_load));
   line(4, "ordering", text(fr.ordering));
   line(4, "warm_start", text(fr.warm_start));
   if (c.settle.enabled) {

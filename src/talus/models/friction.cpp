@@ -132,9 +132,10 @@ FrictionReport Friction<D>::apply(const NeighborList& nl, const std::vector<Kind
   const Real contact2 = std::pow(par.options.contact_distance * par.l0, 2);
 
   const auto mode = par.options.pair_load;
-  const bool isotropic = mode == config::PairLoad::Isotropic || mode == config::PairLoad::Pressure;
-  // sin^2(theta) + K cos^2(theta): the share of the stress a contact at theta carries.
-  const Real K = isotropic ? par.options.lateral_load : 1.0;
+  const bool isotropic = config::loads_every_contact(mode);
+  // sin^2(theta) + K cos^2(theta): the share of the stress a contact at theta carries (only
+  // the isotropic loads use it).
+  const Real K = par.options.lateral_load;
   auto lateral = [K](Real sn) { return K == 1.0 ? Real(1) : sn * sn + K * (1 - sn * sn); };
   // S_i: sum of sin^2(theta) (sin(theta) times that share for the isotropic loads) over the
   // solid/wall contacts below solid particle i.
