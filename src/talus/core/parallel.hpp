@@ -97,11 +97,17 @@ inline void block_range(Index n, int t, int nt, Index& b, Index& e) {
   e = std::min<Index>(n, b + chunk);
 }
 
+// The team of a loop of n (for_each, reduce, and blocks(n, body)): one thread below the parallel
+// threshold, inside another loop or in a OneThread scope.
+inline int team_for(Index n) {
+  return n < kParallelMin ? 1 : detail::team(max_threads());
+}
+
 // body(i) for i in [0, n), static schedule (one contiguous block of i per thread).
 // A short loop runs on the calling thread: starting the pool's threads costs about a microsecond.
 template <class F>
 void for_each(Index n, F&& body) {
-  const int nt = n < kParallelMin ? 1 : detail::team(max_threads());
+  const int nt = team_for(n);
   if (nt <= 1) {
     for (Index i = 0; i < n; ++i) body(i);
     return;
@@ -109,6 +115,47 @@ void for_each(Index n, F&& body) {
   auto part = [&](int t) {
     Index b = 0, e = 0;
     block_range(n, t, nt, b, e);
+    for (Index i = b; i < e; ++i) body(i);
+  };
+  detail::run(nt, part);
+}
+
+// The block [b, e) of [0, n) that block t of nt covers when the blocks share out a cost instead of
+// the rows: row i costs cum[i + 1] - cum[i] + kRowCost (cum: n + 1 running sums from cum[0], as
+// a neighbour list's offsets; the constant for the row's own work). The blocks meet at the first
+// row where the running cost reaches t / nt of the whole.
+inline constexpr Index kRowCost = 4;
+inline Index weighted_split(Index n, const Index* cum, int t, int nt) {
+  if (t <= 0) return 0;
+  if (t >= nt) return n;
+  const auto cost = [&](Index i) {
+    return static_cast<double>(cum[i] - cum[0]) + static_cast<double>(kRowCost) * i;
+  };
+  const double target = cost(n) * t / nt;
+  Index lo = 0, hi = n;  // the first i with cost(i) >= target
+  while (lo < hi) {
+    const Index mid = lo + (hi - lo) / 2;
+    if (cost(mid) < target)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+
+// body(i) for i in [0, n), each thread a contiguous block of about equal cost by cum
+// (weighted_split): for loops over neighbour-list rows, whose cost follows the rows' lengths
+// (the particles of a tank's walls have full rows, those of a thinned flow fewer). The rows do
+// not depend on each other, so the result is for_each's.
+template <class F>
+void for_each_weighted(Index n, const Index* cum, F&& body) {
+  const int nt = team_for(n);
+  if (nt <= 1) {
+    for (Index i = 0; i < n; ++i) body(i);
+    return;
+  }
+  auto part = [&](int t) {
+    const Index b = weighted_split(n, cum, t, nt), e = weighted_split(n, cum, t + 1, nt);
     for (Index i = b; i < e; ++i) body(i);
   };
   detail::run(nt, part);
@@ -183,7 +230,7 @@ int blocks(Index n, F&& body) {
 // order. combine(a, b) must be associative.
 template <class T, class F, class C>
 T reduce(Index n, T init, F&& value, C&& combine) {
-  const int nt = n < kParallelMin ? 1 : detail::team(max_threads());
+  const int nt = team_for(n);
   if (nt == 1) {  // the same arithmetic as one block below, without the threads or the vector
     T acc = init;
     for (Index i = 0; i < n; ++i) acc = combine(acc, value(i));
@@ -202,6 +249,29 @@ T reduce(Index n, T init, F&& value, C&& combine) {
   for (const T& p : part) acc = combine(acc, p);
   return acc;
 }
+
+// Per-block partial sums of a `blocks` loop, combined in block order as reduce combines its
+// blocks: when the loop's blocks are reduce's (team_for(n) of them), the total is par::sum's bit
+// for bit. Each block's entry on its own cache line (the threads write them side by side).
+class BlockSums {
+ public:
+  static constexpr int kWidth = 4;  // sums a block holds
+  // Room for `count` blocks, their sums zero.
+  void reset(int count) { sums_.assign(static_cast<size_t>(count), Line{}); }
+  Real& at(int block, int k = 0) { return sums_[static_cast<size_t>(block)].v[k]; }
+  // Sum k over the first `count` blocks, in block order from 0.
+  Real total(int count, int k = 0) const {
+    Real acc = 0.0;
+    for (int q = 0; q < count; ++q) acc += sums_[static_cast<size_t>(q)].v[k];
+    return acc;
+  }
+
+ private:
+  struct alignas(64) Line {
+    Real v[kWidth] = {0.0, 0.0, 0.0, 0.0};
+  };
+  std::vector<Line> sums_;
+};
 
 template <class F>
 Real sum(Index n, F&& value) {

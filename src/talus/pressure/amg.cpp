@@ -20,12 +20,17 @@ constexpr Index kFree = -1, kIsolated = -2;
 // Strong connections of each stored entry: off-diagonal with a_ij^2 >= theta^2 a_ii a_jj.
 // The test is symmetric in i and j, so the strength graph is undirected.
 void strength(const CsrMatrix& a, Real theta, std::vector<std::uint8_t>& strong) {
-  strong.assign(a.col.size(), 0);
+  strong.resize(a.col.size());
   const Real t2 = theta * theta;
+  // Every entry written, the test's outcome stored rather than branched on (whether an entry is
+  // strong is close to a coin toss on the PPE matrix: as a branch, it was mispredicted so often
+  // that this pass cost more than the aggregation).
   par::for_each(a.n, [&](Index i) {
+    const Real ti = t2 * a.diag[i];
     for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) {
       const Index j = a.col[k];
-      if (j != i && a.val[k] * a.val[k] >= t2 * a.diag[i] * a.diag[j]) strong[k] = 1;
+      const Real v = a.val[k];
+      strong[k] = static_cast<std::uint8_t>((j != i) & (v * v >= ti * a.diag[j]));
     }
   });
 }
@@ -291,44 +296,64 @@ int team(const Amg::Sweep& s) {
 // its own block of rows and takes x = 0 outside it (hybrid Gauss-Seidel: Jacobi between the
 // blocks), so L is the part of the lower triangle within the blocks and the residual also
 // subtracts the lower entries outside them. On one thread this is the serial sweep.
+void presmooth_rows(const Amg::Sweep& s, const par::Block& blk, const std::vector<Real>& b,
+                    std::vector<Real>& x, std::vector<Real>& t) {
+  const Index b0 = blk.b, b1 = blk.e;
+  for (Index i = b0; i < b1; ++i) {
+    Real v = b[i];
+    for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
+      const Index j = s.col[k];
+      if (j >= b0) v -= s.val[k] * x[j];
+    }
+    x[i] = v * s.inv_diag[i];
+  }
+  blk.sync();
+  for (Index i = b0; i < b1; ++i) {
+    Real v = 0.0;
+    for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
+      const Index j = s.col[k];
+      if (j < b0) v -= s.val[k] * x[j];
+    }
+    for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
+    t[i] = v;
+  }
+}
+
 void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x,
                std::vector<Real>& t) {
   par::blocks(
-      s.n,
-      [&](const par::Block& blk) {
-        const Index b0 = blk.b, b1 = blk.e;
-        for (Index i = b0; i < b1; ++i) {
-          Real v = b[i];
-          for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
-            const Index j = s.col[k];
-            if (j >= b0) v -= s.val[k] * x[j];
-          }
-          x[i] = v * s.inv_diag[i];
-        }
-        blk.sync();
-        for (Index i = b0; i < b1; ++i) {
-          Real v = 0.0;
-          for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
-            const Index j = s.col[k];
-            if (j < b0) v -= s.val[k] * x[j];
-          }
-          for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
-          t[i] = v;
-        }
-      },
-      team(s));
+      s.n, [&](const par::Block& blk) { presmooth_rows(s, blk, b, x, t); }, team(s));
 }
 
-// Backward Gauss-Seidel sweep on x (the adjoint of the forward sweep): hybrid as presmooth, each
-// block reading the values outside it from before the sweep (x_old, scratch of size n). The
-// lower entries of a backward sweep read values not yet updated, so they read x_old throughout.
-// With a single block nothing is outside it: x is read in place and x_old is not touched.
-void postsmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x,
-                std::vector<Real>& x_old) {
-  par::blocks(
+// acc += P^T t over the fine rows [b, e) (acc: the coarse level's size), each coarse entry
+// summing its fine rows in ascending order.
+void restrict_rows(const CsrMatrix& p, Index b, Index e, const std::vector<Real>& t,
+                   std::vector<Real>& acc) {
+  for (Index i = b; i < e; ++i) {
+    const Real ti = t[i];
+    for (Index k = p.offset[i]; k < p.offset[i + 1]; ++k) acc[p.col[k]] += p.val[k] * ti;
+  }
+}
+
+// The coarse correction x += P xc, then the backward Gauss-Seidel sweep on x (the adjoint of the
+// forward sweep), in one loop: each block corrects its own rows (each row on its own, so the
+// same for any blocks) before it sweeps them. The sweep is hybrid as presmooth's, each block
+// reading the values outside it from before the sweep (x_old, scratch of size n). The lower
+// entries of a backward sweep read values not yet updated, so they read x_old throughout. With a
+// single block nothing is outside it: x is read in place and x_old is not touched. With dots,
+// each block also sums b_i x_i over its rows (ascending) into dots; returns the team.
+int postsmooth(const Amg::Sweep& s, const CsrMatrix& p, const std::vector<Real>& xc,
+               const std::vector<Real>& b, std::vector<Real>& x, std::vector<Real>& x_old,
+               par::BlockSums* dots) {
+  return par::blocks(
       s.n,
       [&](const par::Block& blk) {
         const Index b0 = blk.b, b1 = blk.e;
+        for (Index i = b0; i < b1; ++i) {
+          Real c = 0.0;
+          for (Index k = p.offset[i]; k < p.offset[i + 1]; ++k) c += p.val[k] * xc[p.col[k]];
+          x[i] += c;
+        }
         if (blk.count > 1) std::copy(x.begin() + b0, x.begin() + b1, x_old.begin() + b0);
         const std::vector<Real>& xo = blk.count > 1 ? x_old : x;
         blk.sync();
@@ -340,6 +365,11 @@ void postsmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Rea
             v -= s.val[k] * (j < b1 ? x[j] : xo[j]);
           }
           x[i] = v * s.inv_diag[i];
+        }
+        if (dots) {
+          Real acc = 0.0;
+          for (Index i = b0; i < b1; ++i) acc += b[i] * x[i];
+          dots->at(blk.t) = acc;
         }
       },
       team(s));
@@ -463,9 +493,12 @@ void Amg::set_sweep(int l) {
   Split& s = split_[static_cast<size_t>(l)];
   // Every coarse operator is laid out for the sweeps (partition_rows), and so is the PPE's fine
   // matrix for AMG; another fine matrix is swept from a reordered copy.
+  // A matrix that gives its diagonal's positions is laid out so by its writer (csr_matrix.hpp).
   const CsrMatrix* m = &op(l);
-  if (!partitioned(*m, s.diag_pos)) {
+  const bool given = m->diag_pos.size() == static_cast<size_t>(m->n);
+  if (!given && !partitioned(*m, s.diag_pos)) {
     fine_sorted_ = *m;
+    fine_sorted_.diag_pos.clear();
     partition_rows(fine_sorted_, row_col_, row_val_);
     m = &fine_sorted_;
     if (!partitioned(*m, s.diag_pos))
@@ -473,8 +506,9 @@ void Amg::set_sweep(int l) {
   }
   s.inv_diag.resize(static_cast<size_t>(m->n));
   par::for_each(m->n, [&](Index i) { s.inv_diag[i] = 1.0 / m->diag[i]; });
-  sweep_[static_cast<size_t>(l)] = Sweep{m->n,          m->offset.data(), s.diag_pos.data(),
-                                         m->col.data(), m->val.data(),    s.inv_diag.data()};
+  sweep_[static_cast<size_t>(l)] =
+      Sweep{m->n,          m->offset.data(), given ? m->diag_pos.data() : s.diag_pos.data(),
+            m->col.data(), m->val.data(),    s.inv_diag.data()};
 }
 
 bool Amg::reuse(const CsrMatrix& a, const std::vector<Index>& map) {
@@ -566,52 +600,84 @@ void Amg::restrict_residual(const CsrMatrix& p, const std::vector<Real>& t, std:
   // bc = P^T t by rows of P: on one thread each coarse entry sums its fine rows in ascending
   // order, as a product with R = P^T would, bit for bit. Threads each sum a block of fine rows
   // into their own vector, added in block order.
-  const auto nc = bc.size();
   const int nt = par::team_for_work(p.col.size());
   if (static_cast<int>(restrict_acc_.size()) < nt) restrict_acc_.resize(static_cast<size_t>(nt));
   const int team = par::blocks(
       p.n,
       [&](const par::Block& blk) {
         std::vector<Real>& acc = blk.count > 1 ? restrict_acc_[static_cast<size_t>(blk.t)] : bc;
-        acc.assign(nc, 0.0);
-        for (Index i = blk.b; i < blk.e; ++i) {
-          const Real ti = t[i];
-          for (Index k = p.offset[i]; k < p.offset[i + 1]; ++k) acc[p.col[k]] += p.val[k] * ti;
-        }
+        acc.assign(bc.size(), 0.0);
+        restrict_rows(p, blk.b, blk.e, t, acc);
       },
       nt);
-  if (team == 1) return;
-  par::for_each(static_cast<Index>(nc), [&](Index c) {
+  if (team > 1) add_restricted(team, bc);
+}
+
+void Amg::add_restricted(int team, std::vector<Real>& bc) {
+  par::for_each(static_cast<Index>(bc.size()), [&](Index c) {
     Real v = restrict_acc_[0][c];
     for (int q = 1; q < team; ++q) v += restrict_acc_[static_cast<size_t>(q)][c];
     bc[c] = v;
   });
 }
 
-void Amg::cycle(int l, const std::vector<Real>& b, std::vector<Real>& x) {
+int Amg::cycle(int l, const std::vector<Real>& b, std::vector<Real>& x, par::BlockSums* dots) {
   if (l == nlev_) {
     coarse_solve(b, x);
-    return;
+    return 0;
   }
-  const CsrMatrix& a = op(l);
   const Level& L = levels_[static_cast<size_t>(l)];
   const Sweep& s = sweep_[static_cast<size_t>(l)];
   std::vector<Real>& t = tw_[l];
   presmooth(s, b, x, t);
   restrict_residual(L.p, t, bw_[l + 1]);
-  cycle(l + 1, bw_[l + 1], xw_[l + 1]);
-  const std::vector<Real>& xc = xw_[l + 1];
-  par::for_each(a.n, [&](Index i) {
-    Real s = 0.0;
-    for (Index k = L.p.offset[i]; k < L.p.offset[i + 1]; ++k) s += L.p.val[k] * xc[L.p.col[k]];
-    x[i] += s;
-  });
-  postsmooth(s, b, x, t);  // t (the residual) is restricted already: scratch
+  cycle(l + 1, bw_[l + 1], xw_[l + 1], nullptr);
+  // (t, the residual, is restricted already: scratch for the sweep.)
+  return postsmooth(s, L.p, xw_[l + 1], b, x, t, dots);
 }
 
-void Amg::apply(const std::vector<Real>& r, std::vector<Real>& z) {
+Real Amg::apply(const std::vector<Real>& r, std::vector<Real>& z) {
   z.resize(r.size());
-  cycle(0, r, z);
+  const auto n = static_cast<Index>(r.size());
+  // r.z from the fine level's last sweep when its blocks are par::sum's, else summed after it.
+  const int sum_team = par::team_for(n);
+  dots_.reset(std::max(1, par::max_threads()));  // (a sweep's team is at most this)
+  if (nlev_ > 0 && cycle(0, r, z, &dots_) == sum_team) return dots_.total(sum_team);
+  if (nlev_ == 0) cycle(0, r, z, nullptr);
+  return par::sum(n, [&](Index i) { return r[i] * z[i]; });
+}
+
+bool Amg::split_cycle(int blocks) {
+  split_restrict_ = false;
+  split_team_ = blocks;
+  if (nlev_ == 0 || team(sweep_[0]) != blocks || blocks != par::team_for(sweep_[0].n))
+    return false;
+  // The restriction in the caller's blocks when restrict_residual would run it on as many.
+  split_restrict_ = blocks > 1 && par::team_for_work(levels_[0].p.col.size()) == blocks;
+  if (static_cast<int>(restrict_acc_.size()) < blocks)
+    restrict_acc_.resize(static_cast<size_t>(blocks));
+  for (auto& acc : restrict_acc_) acc.reserve(static_cast<size_t>(levels_[0].a.n));
+  dots_.reset(blocks);
+  return true;
+}
+
+void Amg::begin_cycle(const par::Block& blk, const std::vector<Real>& r, std::vector<Real>& z) {
+  presmooth_rows(sweep_[0], blk, r, z, tw_[0]);
+  if (!split_restrict_) return;
+  auto& acc = restrict_acc_[static_cast<size_t>(blk.t)];
+  acc.assign(static_cast<size_t>(levels_[0].a.n), 0.0);  // (reserved by split_cycle)
+  restrict_rows(levels_[0].p, blk.b, blk.e, tw_[0], acc);
+}
+
+Real Amg::end_cycle(const std::vector<Real>& r, std::vector<Real>& z) {
+  const Level& L = levels_[0];
+  if (split_restrict_)
+    add_restricted(split_team_, bw_[1]);
+  else
+    restrict_residual(L.p, tw_[0], bw_[1]);
+  cycle(1, bw_[1], xw_[1], nullptr);
+  const int team = postsmooth(sweep_[0], L.p, xw_[1], r, z, tw_[0], &dots_);
+  return dots_.total(team);
 }
 
 }  // namespace talus::pressure

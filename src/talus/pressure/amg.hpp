@@ -47,6 +47,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "talus/core/parallel.hpp"
 #include "talus/core/types.hpp"
 #include "talus/pressure/csr_matrix.hpp"
 
@@ -92,8 +93,19 @@ class Amg {
   // must stay alive and unchanged while apply() is used. Without a coarse level it calls
   // setup(a) instead and returns false.
   bool reuse(const CsrMatrix& a, const std::vector<Index>& map);
-  // z = M^-1 r (one V-cycle from z = 0); r and z have a.n entries.
-  void apply(const std::vector<Real>& r, std::vector<Real>& z);
+  // z = M^-1 r (one V-cycle from z = 0); r and z have a.n entries. Returns r.z, summed as
+  // par::sum sums it (bit for bit), taken from the cycle's last sweep where it can be.
+  Real apply(const std::vector<Real>& r, std::vector<Real>& z);
+  // The same cycle split around a caller's loop over the fine rows, so that its first sweep runs
+  // in that loop (the conjugate gradients' vector updates) instead of a loop of its own:
+  // split_cycle(blocks) says whether the caller's blocks (par::team_for(n) of them) are the fine
+  // sweep's, and readies the split; then, in each block of the caller's loop once the block's
+  // rows of r are final, begin_cycle(blk, r, z) (the block's forward sweep, a wait for every
+  // block, its residual and its part of the restriction); after the loop, end_cycle(r, z) for the
+  // rest, returning r.z. z and r.z are apply()'s bit for bit.
+  bool split_cycle(int blocks);
+  void begin_cycle(const par::Block& blk, const std::vector<Real>& r, std::vector<Real>& z);
+  Real end_cycle(const std::vector<Real>& r, std::vector<Real>& z);
   const AmgStats& stats() const { return stats_; }
 
   static constexpr Index kCoarsest = 100;  // stop coarsening at this many unknowns
@@ -121,13 +133,18 @@ class Amg {
     std::vector<Real> inv_diag;
   };
   const CsrMatrix& op(int l) const { return l == 0 ? *fine_ : levels_[l - 1].a; }
-  void cycle(int l, const std::vector<Real>& b, std::vector<Real>& x);
+  // The V-cycle from level l down; with dots (level l's sweep has the fine level's blocks), the
+  // per-block sums of b.x after the last sweep. Returns the team of level l's last sweep (0 on
+  // the coarsest level).
+  int cycle(int l, const std::vector<Real>& b, std::vector<Real>& x, par::BlockSums* dots);
   void coarse_factor(const CsrMatrix& a);
   // What the sweeps of level l read (split_[l], sweep_[l]), from its operator.
   void set_sweep(int l);
   void coarse_solve(const std::vector<Real>& b, std::vector<Real>& x) const;
   // bc = P^T t (bc sized to the coarse level).
   void restrict_residual(const CsrMatrix& p, const std::vector<Real>& t, std::vector<Real>& bc);
+  // bc = the sum of the first `team` vectors of restrict_acc_, in block order.
+  void add_restricted(int team, std::vector<Real>& bc);
 
   const CsrMatrix* fine_ = nullptr;
   std::vector<Level> levels_;  // levels_[0 .. nlev_ - 1] in use
@@ -149,6 +166,9 @@ class Amg {
   CsrMatrix p_next_;  // reuse(): the remapped prolongation before it replaces the fine one
   MultiplyScratch mul_;
   std::vector<std::vector<Real>> restrict_acc_;  // per-thread sums of the restriction
+  par::BlockSums dots_;                          // apply(): the blocks' sums of r.z
+  bool split_restrict_ = false;  // split_cycle(): the restriction in the caller's blocks
+  int split_team_ = 1;
   AmgStats stats_;
 };
 

@@ -190,17 +190,24 @@ void ConjugateGradient::factor_mic0(const CsrMatrix& a) {
   }
 }
 
-void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r,
+Real ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r,
                                              std::vector<Real>& z, config::Preconditioner p) {
   const Index n = a.n;
   if (p == config::Preconditioner::Jacobi) {
-    par::for_each(n, [&](Index i) { z[i] = r[i] / a.diag[i]; });
-    return;
+    // The scaling and r.z in one pass, summed as par::sum sums (the blocks are its).
+    const int team = par::team_for(n);
+    sums_.reset(team);
+    par::blocks(n, [&](const par::Block& blk) {
+      Real acc = 0.0;
+      for (Index i = blk.b; i < blk.e; ++i) {
+        z[i] = r[i] / a.diag[i];
+        acc += r[i] * z[i];
+      }
+      sums_.at(blk.t) = acc;
+    });
+    return sums_.total(team);
   }
-  if (p == config::Preconditioner::Amg) {
-    amg_.apply(r, z);
-    return;
-  }
+  if (p == config::Preconditioner::Amg) return amg_.apply(r, z);
   if (p == config::Preconditioner::ModifiedIncompleteCholesky) {
     // Sweeps that multiply by the stored inverse pivot: no division (tens of cycles of latency)
     // on the chain from row to row. (IC(0) below keeps dividing: its results stay the ones its
@@ -221,7 +228,7 @@ void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vect
       y[k] = s * l_inv_diag_[k];
     }
     for (Index i = 0; i < n; ++i) z[perm_[i]] = y[i];
-    return;
+    return dot(r, z);
   }
   // IC(0): forward solve L y = r, then backward L^T z = y (serial; the factor is sequential).
   for (Index i = 0; i < n; ++i) {
@@ -234,6 +241,7 @@ void ConjugateGradient::apply_preconditioner(const CsrMatrix& a, const std::vect
     const Real zi = z[i];
     for (Index k = l_offset_[i]; k < l_offset_[i + 1]; ++k) z[l_col_[k]] -= l_val_[k] * zi;
   }
+  return dot(r, z);
 }
 
 std::vector<std::pair<Index, Real>> largest_residual_rows(const CsrMatrix& a,
@@ -273,13 +281,6 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
   z_.resize(sz);
   p_.resize(sz);
   q_.resize(sz);
-  const Real bnorm = std::sqrt(dot(b, b));
-  if (n == 0 || bnorm == 0.0) {
-    if (!opt.prepared) ready_ = false;  // (no preconditioner was built for this matrix)
-    std::fill(x.begin(), x.end(), 0.0);
-    rep.converged = true;
-    return rep;
-  }
   // Auto without the particle kinds (a direct caller): by the matrix size, 2D threshold.
   const auto pc = config::resolve_preconditioner(opt.preconditioner, a.n, 2);
   // The incomplete-Cholesky sweeps are serial: the rest of the iteration on the same thread too
@@ -287,6 +288,31 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
   // vector updates on threads).
   const par::OneThread serial(pc == config::Preconditioner::IncompleteCholesky ||
                               pc == config::Preconditioner::ModifiedIncompleteCholesky);
+  // b.b, and r = b - A x with r.r, in one pass; each sum as par::sum sums it (the blocks are its),
+  // and so are the sums of the iterations' loop below.
+  const int team = par::team_for(n);
+  sums_.reset(team);
+  par::blocks(n, [&](const par::Block& blk) {
+    Real bb = 0.0, rr = 0.0;
+    for (Index i = blk.b; i < blk.e; ++i) {
+      Real acc = 0.0;
+      for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) acc += a.val[k] * x[a.col[k]];
+      q_[i] = acc;
+      r_[i] = b[i] - acc;
+      bb += b[i] * b[i];
+      rr += r_[i] * r_[i];
+    }
+    sums_.at(blk.t, 0) = bb;
+    sums_.at(blk.t, 1) = rr;
+  });
+  const Real bnorm = std::sqrt(sums_.total(team, 0));
+  if (n == 0 || bnorm == 0.0) {
+    if (!opt.prepared) ready_ = false;  // (no preconditioner was built for this matrix)
+    std::fill(x.begin(), x.end(), 0.0);
+    rep.converged = true;
+    return rep;
+  }
+  Real rnorm = std::sqrt(sums_.total(team, 1));
   if (!opt.prepared || !ready_) {
     if (pc == config::Preconditioner::Amg && opt.amg_reuse && !opt.prepared) {
       rep.multigrid = amg_.reuse(a, *opt.amg_reuse) ? SolveReport::Multigrid::Reused
@@ -297,43 +323,54 @@ SolveReport ConjugateGradient::solve(const CsrMatrix& a, const std::vector<Real>
       if (pc == config::Preconditioner::Amg) rep.multigrid = SolveReport::Multigrid::Built;
     }
   }
-  a.multiply(x, q_);
-  par::for_each(n, [&](Index i) { r_[i] = b[i] - q_[i]; });
-  Real rnorm = std::sqrt(dot(r_, r_));
   if (rnorm <= opt.tolerance * bnorm) {
     rep.residual = rnorm / bnorm;
     rep.converged = true;
     return rep;
   }
-  apply_preconditioner(a, r_, z_, pc);
-  p_ = z_;
-  Real rz = dot(r_, z_);
+  Real rz = apply_preconditioner(a, r_, z_, pc);
+  Real beta = 0.0;  // (p = z on the first iteration)
+  // With multigrid, the cycle's first sweep in the loop below when the blocks allow it (z is the
+  // same bit for bit; after the last iteration the sweep is wasted).
+  const bool split = pc == config::Preconditioner::Amg && amg_.split_cycle(team);
   for (int it = 1; it <= opt.max_iterations; ++it) {
-    // q = A p and p.q in one pass; then x, r and r.r in one pass (the same sums, in the same
-    // order, as separate passes).
-    const Real pq = par::sum(n, [&](Index i) {
-      Real acc = 0.0;
-      for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) acc += a.val[k] * p_[a.col[k]];
-      q_[i] = acc;
-      return p_[i] * acc;
+    // One loop for p = z + beta p; q = A p with p.q; alpha; x, r and r.r. Each block updates
+    // its own rows of p, waits for the others (A p reads theirs), sums its p.q, waits, and takes
+    // alpha from the blocks' sums in block order (every block the same); the sums are par::sum's,
+    // so the iteration is the one of separate passes bit for bit.
+    const bool first = it == 1;
+    par::blocks(n, [&](const par::Block& blk) {
+      for (Index i = blk.b; i < blk.e; ++i) p_[i] = first ? z_[i] : z_[i] + beta * p_[i];
+      blk.sync();
+      Real pq = 0.0;
+      for (Index i = blk.b; i < blk.e; ++i) {
+        Real acc = 0.0;
+        for (Index k = a.offset[i]; k < a.offset[i + 1]; ++k) acc += a.val[k] * p_[a.col[k]];
+        q_[i] = acc;
+        pq += p_[i] * acc;
+      }
+      sums_.at(blk.t, 0) = pq;
+      blk.sync();
+      const Real alpha = rz / sums_.total(blk.count, 0);
+      Real rr = 0.0;
+      for (Index i = blk.b; i < blk.e; ++i) {
+        x[i] += alpha * p_[i];
+        r_[i] -= alpha * q_[i];
+        rr += r_[i] * r_[i];
+      }
+      sums_.at(blk.t, 1) = rr;
+      if (split) amg_.begin_cycle(blk, r_, z_);
     });
-    const Real alpha = rz / pq;
-    rnorm = std::sqrt(par::sum(n, [&](Index i) {
-      x[i] += alpha * p_[i];
-      r_[i] -= alpha * q_[i];
-      return r_[i] * r_[i];
-    }));
+    rnorm = std::sqrt(sums_.total(team, 1));
     rep.iterations = it;
     if (!std::isfinite(rnorm)) break;
     if (rnorm <= opt.tolerance * bnorm) {
       rep.converged = true;
       break;
     }
-    apply_preconditioner(a, r_, z_, pc);
-    const Real rz_new = dot(r_, z_);
-    const Real beta = rz_new / rz;
+    const Real rz_new = split ? amg_.end_cycle(r_, z_) : apply_preconditioner(a, r_, z_, pc);
+    beta = rz_new / rz;
     rz = rz_new;
-    par::for_each(n, [&](Index i) { p_[i] = z_[i] + beta * p_[i]; });
   }
   rep.residual = rnorm / bnorm;
   return rep;

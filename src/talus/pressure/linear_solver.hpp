@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "talus/config/case.hpp"
+#include "talus/core/parallel.hpp"
 #include "talus/core/types.hpp"
 #include "talus/pressure/amg.hpp"
 #include "talus/pressure/csr_matrix.hpp"
@@ -58,9 +59,11 @@ class ConjugateGradient {
   void order_rcm(const CsrMatrix& a);  // perm_, perm_inv_
   void factor_ic0(const CsrMatrix& a);
   void factor_mic0(const CsrMatrix& a);
-  void apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r, std::vector<Real>& z,
+  // z = M^-1 r; returns r.z (summed as par::sum sums it).
+  Real apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r, std::vector<Real>& z,
                             config::Preconditioner p);
   std::vector<Real> r_, z_, p_, q_;
+  par::BlockSums sums_;  // the blocks' partial sums of the fused loops of solve()
   // Incomplete Cholesky IC(0): lower factor in the pattern of A's lower triangle.
   std::vector<Index> l_offset_, l_col_;
   // IC(0)'s pivots in l_diag_; MIC(0)'s inverse pivots in l_inv_diag_ (IC(0) divides: its

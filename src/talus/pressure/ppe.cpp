@@ -104,7 +104,8 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
   const bool partitioned = pc == config::Preconditioner::Amg;
   a_.n = m;
   a_.offset.assign(static_cast<size_t>(m) + 1, 0);
-  lower_.resize(partitioned ? static_cast<size_t>(m) : 0);
+  // For AMG, each row's diagonal position (csr_matrix.hpp), first its count of lower entries.
+  a_.diag_pos.resize(partitioned ? static_cast<size_t>(m) : 0);
   // Row lengths, then their running sum: within each block, then moved by the blocks before.
   const int mt = par::block_count(m);
   block_sum_.assign(static_cast<size_t>(mt), 0);
@@ -124,7 +125,7 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
           }
           sum += c;
           a_.offset[r + 1] = sum;
-          if (partitioned) lower_[r] = lo;
+          if (partitioned) a_.diag_pos[r] = lo;
         }
         const Index base = par::sum_before(blk, block_sum_, sum);
         if (base != 0)
@@ -144,7 +145,7 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
   par::for_each(m, [&](Index r) {
     const Index i = particle_of_[r];
     Index w = a_.offset[r];
-    const Index diag_pos = partitioned ? w + lower_[r] : w;
+    const Index diag_pos = partitioned ? w + a_.diag_pos[r] : w;
     Index w_hi = diag_pos + 1;  // next upper entry when partitioned
     if (!partitioned) ++w;
     Real diag = alpha_dt2;
@@ -175,6 +176,7 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
     a_.col[diag_pos] = r;
     a_.val[diag_pos] = diag;
     a_.diag[r] = diag;
+    if (partitioned) a_.diag_pos[r] = diag_pos;
 
     Real rhs;  // right-hand side of the original (unflipped) equation
     if (mixed) {

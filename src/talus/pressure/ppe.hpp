@@ -112,7 +112,6 @@ class PressureSolver {
   CsrMatrix a_;
   std::vector<Real> b_, xk_;
   std::vector<Index> unknown_of_, particle_of_;
-  std::vector<Index> lower_;      // entries left of the diagonal in each row (AMG layout only)
   std::vector<Index> block_sum_;  // per-thread counts of the numbering and the row offsets
   config::Preconditioner pc_ = config::Preconditioner::Jacobi;  // of the last assemble()
   bool solved_ = false;  // solve() has run on the system assemble() built last

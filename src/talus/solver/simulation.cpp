@@ -309,8 +309,9 @@ StepReport Simulation<D>::advance(Real until) {
   auto s = support(nl_);
   t0 = Clock::now();
   n_start_.resize(static_cast<size_t>(n));
-  par::for_each(
-      n, [&](Index i) { n_start_[i] = ops::number_density(s, i, [](Index) { return true; }); });
+  par::for_each_weighted(n, nl_.offset.data(), [&](Index i) {
+    n_start_[i] = ops::number_density(s, i, [](Index) { return true; });
+  });
 
   // 2. Explicit accelerations: gravity and viscosity.
   zero(acc_, n);
@@ -354,8 +355,9 @@ StepReport Simulation<D>::advance(Real until) {
 
   // 5. Number density at x*, free surface.
   t0 = Clock::now();
-  par::for_each(n,
-                [&](Index i) { ps_.n[i] = ops::number_density(s, i, [](Index) { return true; }); });
+  par::for_each_weighted(n, nl_.offset.data(), [&](Index i) {
+    ps_.n[i] = ops::number_density(s, i, [](Index) { return true; });
+  });
   pressure::detect_free_surface<D>(s, ps_.kind, ps_.n, derived_.ref.n0, derived_.ref.count, num,
                                    up_, case_cfg_.l0, ps_.surface);
   times_.density_surface += since(t0);
@@ -403,24 +405,9 @@ StepReport Simulation<D>::advance(Real until) {
     times_.corrector += since(t0);
   }
 
-  check_finite("the pressure correction");
-
-  // Diagnostics, lost particles, next dt.
-  t0 = Clock::now();
-  time_ = reaches_until ? until : time_ + dt;  // (equal steps add up to until only to round-off)
-  ++steps_;
-  const Real vmax = std::sqrt(par::max(static_cast<Index>(moving_.size()), [&](Index k) -> Real {
-    return ps_.u[moving_[static_cast<size_t>(k)]].squaredNorm();
-  }));
-  rep.max_solid_speed = std::sqrt(par::max(n, [&](Index i) -> Real {
-    return ps_.kind[i] == Kind::Solid ? ps_.u[i].squaredNorm() : 0.0;
-  }));
-  if (has_solids_ && num.friction.inertia) {  // (u^{n+1} - u^n)/dt for eq. 6 of the next step
-    accel_prev_.resize(static_cast<size_t>(n));
-    if (u_prev_.size() != ps_.u.size()) u_prev_ = ps_.u;
-    par::for_each(n, [&](Index i) { accel_prev_[i] = (ps_.u[i] - u_prev_[i]) / dt; });
-    u_prev_ = ps_.u;
-  }
+  // One pass for what the end of the step reads: whether every position and velocity is finite,
+  // the largest speeds (moving, solid) and the moving particles outside the domain. Maxima and a
+  // count of 0/1 in floating point: exact on any partition, as the separate passes were.
   auto outside = [&](Index i) {
     if (!is_moving(ps_.kind[i])) return false;
     for (int d = 0; d < D; ++d)
@@ -428,9 +415,36 @@ StepReport Simulation<D>::advance(Real until) {
         return true;
     return false;
   };
-  // Counted on threads (a sum of 0/1 in floating point is exact); the mask only when one left.
-  const auto lost =
-      static_cast<Index>(par::sum(n, [&](Index i) { return outside(i) ? 1.0 : 0.0; }));
+  struct EndScan {
+    Real bad = 0.0, moving2 = 0.0, solid2 = 0.0, outside = 0.0;
+  };
+  const EndScan scan = par::reduce<EndScan>(
+      n, EndScan{},
+      [&](Index i) {
+        const Real u2 = ps_.u[i].squaredNorm();
+        const bool mv = is_moving(ps_.kind[i]);
+        return EndScan{ps_.x[i].allFinite() && ps_.u[i].allFinite() ? 0.0 : 1.0, mv ? u2 : 0.0,
+                       ps_.kind[i] == Kind::Solid ? u2 : 0.0, outside(i) ? 1.0 : 0.0};
+      },
+      [](const EndScan& a, const EndScan& b) {
+        return EndScan{std::max(a.bad, b.bad), std::max(a.moving2, b.moving2),
+                       std::max(a.solid2, b.solid2), a.outside + b.outside};
+      });
+  if (scan.bad != 0.0) check_finite("the pressure correction");  // (throws, naming them)
+
+  // Diagnostics, lost particles, next dt.
+  t0 = Clock::now();
+  time_ = reaches_until ? until : time_ + dt;  // (equal steps add up to until only to round-off)
+  ++steps_;
+  const Real vmax = std::sqrt(scan.moving2);
+  rep.max_solid_speed = std::sqrt(scan.solid2);
+  if (has_solids_ && num.friction.inertia) {  // (u^{n+1} - u^n)/dt for eq. 6 of the next step
+    accel_prev_.resize(static_cast<size_t>(n));
+    if (u_prev_.size() != ps_.u.size()) u_prev_ = ps_.u;
+    par::for_each(n, [&](Index i) { accel_prev_[i] = (ps_.u[i] - u_prev_[i]) / dt; });
+    u_prev_ = ps_.u;
+  }
+  const auto lost = static_cast<Index>(scan.outside);  // (the mask below only when one left)
   std::vector<char> keep;
   if (lost > 0) {
     keep.assign(static_cast<size_t>(n), 1);

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "../lattice.hpp"
+#include "../threads.hpp"
 #include "talus/core/parallel.hpp"
 #include "talus/pressure/ppe.hpp"
 
@@ -284,6 +285,111 @@ TEST(Amg, TwoThreadsBuildTheSameHierarchyAndKeepTheCycleSymmetric) {
   ASSERT_TRUE(rep2.converged);
   EXPECT_LE(std::abs(rep2.iterations - rep1.iterations), 2)
       << rep2.iterations << " on two threads against " << rep1.iterations;
+}
+
+TEST(Amg, ACycleSplitAroundTheCallersLoopIsApplyBitForBit) {
+  // The conjugate gradients run a cycle's first sweep, and its part of the restriction when that
+  // runs on threads, in their own loop over the rows (split_cycle, begin_cycle in each block,
+  // end_cycle after it). z and the returned r.z must be apply()'s bit for bit, and r.z
+  // par::sum's, on one thread and on two: blocks other than the sweep's, a restriction summed in
+  // another order, or the dot summed otherwise would show in the last bits. (A 130 x 130 block:
+  // the fine level and its prolongation are above the thresholds of the threaded sweep and
+  // restriction.)
+  const CsrMatrix a = ppe_block(130, Preconditioner::Amg);
+  const auto r = random_vector(a.n, 5);
+  for (const int nt : {1, 2}) {
+    const test::Threads threads(nt);
+    pressure::Amg amg;
+    amg.setup(a);
+    std::vector<Real> z1, z2(static_cast<size_t>(a.n), -1.0);
+    const Real d1 = amg.apply(r, z1);
+    const int team = par::team_for(a.n);
+    ASSERT_TRUE(amg.split_cycle(team)) << nt << " threads";
+    par::blocks(a.n, [&](const par::Block& blk) { amg.begin_cycle(blk, r, z2); });
+    const Real d2 = amg.end_cycle(r, z2);
+    EXPECT_EQ(d2, d1) << nt << " threads";
+    EXPECT_EQ(d1, par::sum(a.n, [&](Index i) { return r[i] * z1[i]; })) << nt << " threads";
+    ASSERT_EQ(z2.size(), z1.size());
+    for (size_t i = 0; i < z1.size(); ++i) ASSERT_EQ(z2[i], z1[i]) << nt << " threads, row " << i;
+    EXPECT_FALSE(amg.split_cycle(team + 1)) << "blocks other than the sweep's were accepted";
+  }
+}
+
+// Preconditioned conjugate gradients written as separate passes (each sum a par::sum, each update
+// a par::for_each), for the test below.
+struct Reference {
+  std::vector<Real> x;
+  int iterations = 0;
+  Real residual = 0.0;
+};
+Reference reference_cg(const CsrMatrix& a, const std::vector<Real>& b, std::vector<Real> x,
+                       pressure::Amg* amg, Real tol) {
+  const Index n = a.n;
+  auto sum = [&](const std::vector<Real>& u, const std::vector<Real>& v) {
+    return par::sum(n, [&](Index i) { return u[i] * v[i]; });
+  };
+  std::vector<Real> r(static_cast<size_t>(n)), z(r.size()), p(r.size()), q(r.size());
+  auto precondition = [&] {
+    if (amg) {
+      amg->apply(r, z);
+    } else {
+      par::for_each(n, [&](Index i) { z[i] = r[i] / a.diag[i]; });
+    }
+  };
+  const Real bnorm = std::sqrt(sum(b, b));
+  a.multiply(x, q);
+  par::for_each(n, [&](Index i) { r[i] = b[i] - q[i]; });
+  Real rnorm = std::sqrt(sum(r, r));
+  Reference out;
+  precondition();
+  p = z;
+  Real rz = sum(r, z);
+  for (int it = 1; it <= 5000; ++it) {
+    a.multiply(p, q);
+    const Real alpha = rz / sum(p, q);
+    par::for_each(n, [&](Index i) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+    });
+    rnorm = std::sqrt(sum(r, r));
+    out.iterations = it;
+    if (rnorm <= tol * bnorm) break;
+    precondition();
+    const Real rz_new = sum(r, z);
+    const Real beta = rz_new / rz;
+    rz = rz_new;
+    par::for_each(n, [&](Index i) { p[i] = z[i] + beta * p[i]; });
+  }
+  out.x = x;
+  out.residual = rnorm / bnorm;
+  return out;
+}
+
+TEST(ConjugateGradient, FusedLoopsIterateAsSeparatePassesBitForBit) {
+  // The solver fuses its passes (p's update, A p and p.q, then x, r and r.r in one loop; the
+  // multigrid's first sweep in that loop too; r.z from the preconditioner's last pass) to cut the
+  // loops a step starts on threads. Each sum keeps par::sum's blocks and order, so the iterates
+  // must be those of separate passes bit for bit, on one thread and on two, with Jacobi and with
+  // multigrid (the ppe block's 130 x 130 fine level runs the threaded sweeps and restriction).
+  const CsrMatrix a = ppe_block(130, Preconditioner::Amg);
+  const auto b = random_vector(a.n, 7);
+  const auto x0 = random_vector(a.n, 8);  // a warm start, as the PPE's
+  for (const int nt : {1, 2})
+    for (const auto pc : {Preconditioner::Jacobi, Preconditioner::Amg}) {
+      const test::Threads threads(nt);
+      pressure::Amg amg;
+      if (pc == Preconditioner::Amg) amg.setup(a);
+      const Reference want =
+          reference_cg(a, b, x0, pc == Preconditioner::Amg ? &amg : nullptr, 1e-6);
+      pressure::ConjugateGradient cg;
+      std::vector<Real> x = x0;
+      const auto got = cg.solve(a, b, x, {1e-6, 5000, pc});
+      ASSERT_TRUE(got.converged);
+      EXPECT_EQ(got.iterations, want.iterations) << nt << " threads";
+      EXPECT_EQ(got.residual, want.residual) << nt << " threads";
+      for (size_t i = 0; i < x.size(); ++i)
+        ASSERT_EQ(x[i], want.x[i]) << nt << " threads, " << static_cast<int>(pc) << ", row " << i;
+    }
 }
 
 TEST(Amg, GalerkinProductEqualsTheDenseTripleProductOnAnyThreadCount) {
