@@ -122,7 +122,9 @@ TEST(SolidCollapse, WallSideMovesFarLessThanFreeSide) {
 // members had r^2 0.957-0.979 (five, IC(0)) and 0.968-0.980 (three, multigrid) at 4 s. With the
 // lateral load of session 22 (lateral_load 0.5): solid2 11.2 / 14.8 / 14.3 degrees, r^2 0.885 /
 // 0.980 / 0.971, height 0.150-0.224 m, toe 0.515-0.575 m; solid1 3.2-3.7 degrees, height
-// 0.084-0.100 m.
+// 0.084-0.100 m. With 0.7 (session 23, the default): solid2 12.1 / 11.9 / 11.8 degrees, r^2
+// 0.966 / 0.906 / 0.968, height 0.210-0.213 m, toe 0.540-0.567 m; solid1 3.0-3.7 degrees, height
+// 0.098-0.106 m.
 TEST(SolidCollapse, AngleAndHeightIncreaseAndRunoutDecreasesWithFriction) {
   for (const auto* e : {&solid1(), &solid2()})
     for (const auto& c : *e) {

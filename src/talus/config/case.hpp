@@ -120,8 +120,9 @@ struct Friction {
   double contact_distance = 1.5;  // -, times l0: pairs closer than this carry weight (contacts)
   // -, K of pair_load isotropic and pressure: a contact at theta to the horizontal carries the
   // stress times sin^2(theta) + K cos^2(theta) (1: every contact the same; 0: no lateral
-  // stress). Not used (and not accepted in a case) with upper and average.
-  double lateral_load = 0.5;
+  // stress). Not used (and not accepted in a case) with upper and average. 0.7: the gate's heaps
+  // at 5 mm are all within 20 % of mu with it (docs/solid-model.md, session 23).
+  double lateral_load = 0.7;
   FrictionOrdering ordering = FrictionOrdering::Height;  // sweep order of the pairs
   bool warm_start = true;  // start each step's sweeps from the last step's pair forces
   bool operator==(const Friction&) const = default;

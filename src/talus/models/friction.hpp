@@ -14,7 +14,7 @@
 //
 // pair_load isotropic / pressure: every contact (also side by side) carries the stress tensor
 // s (e_v e_v + K e_h e_h) resolved on it, N_ij = (s_i + s_j)/2 (sin^2(theta) + K cos^2(theta)),
-// with K = lateral_load (default 0.5; 1 = the same load on every contact) and s_i = W_i / S_i,
+// with K = lateral_load (default 0.7; 1 = the same load on every contact) and s_i = W_i / S_i,
 // S_i the sum over the contacts below i of sin(theta) times that share (isotropic: the
 // overburden; on a floor the loads of the supports again add up to the weight) or
 // s_i = max(P_i, 0) / (l0 S_lattice) (pressure: the PPE pressure as the contact stress; S_lattice
