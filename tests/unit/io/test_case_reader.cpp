@@ -772,7 +772,7 @@ TEST(CaseReader, ResolvedYamlFillsEveryDefault) {
                                  "    iterations: 20\n",
                                  "    pair_load: isotropic\n",
                                  "    contact_distance: 1.5\n",
-                                 "    lateral_load: 0.5\n"}) {
+                                 "    lateral_load: 0.7\n"}) {
     EXPECT_NE(y.find(line), std::string::npos) << "missing '" << line << "' in\n" << y;
   }
   EXPECT_EQ(y.find("dt_fixed"), std::string::npos) << y;  // unset optional, no default
