@@ -120,47 +120,6 @@ void for_each(Index n, F&& body) {
   detail::run(nt, part);
 }
 
-// The block [b, e) of [0, n) that block t of nt covers when the blocks share out a cost instead of
-// the rows: row i costs cum[i + 1] - cum[i] + kRowCost (cum: n + 1 running sums from cum[0], as
-// a neighbour list's offsets; the constant for the row's own work). The blocks meet at the first
-// row where the running cost reaches t / nt of the whole.
-inline constexpr Index kRowCost = 4;
-inline Index weighted_split(Index n, const Index* cum, int t, int nt) {
-  if (t <= 0) return 0;
-  if (t >= nt) return n;
-  const auto cost = [&](Index i) {
-    return static_cast<double>(cum[i] - cum[0]) + static_cast<double>(kRowCost) * i;
-  };
-  const double target = cost(n) * t / nt;
-  Index lo = 0, hi = n;  // the first i with cost(i) >= target
-  while (lo < hi) {
-    const Index mid = lo + (hi - lo) / 2;
-    if (cost(mid) < target)
-      lo = mid + 1;
-    else
-      hi = mid;
-  }
-  return lo;
-}
-
-// body(i) for i in [0, n), each thread a contiguous block of about equal cost by cum
-// (weighted_split): for loops over neighbour-list rows, whose cost follows the rows' lengths
-// (the particles of a tank's walls have full rows, those of a thinned flow fewer). The rows do
-// not depend on each other, so the result is for_each's.
-template <class F>
-void for_each_weighted(Index n, const Index* cum, F&& body) {
-  const int nt = team_for(n);
-  if (nt <= 1) {
-    for (Index i = 0; i < n; ++i) body(i);
-    return;
-  }
-  auto part = [&](int t) {
-    const Index b = weighted_split(n, cum, t, nt), e = weighted_split(n, cum, t + 1, nt);
-    for (Index i = b; i < e; ++i) body(i);
-  };
-  detail::run(nt, part);
-}
-
 // The number of blocks `blocks` cuts [0, n) into: one below the parallel threshold.
 inline int block_count(Index n) {
   return n >= kParallelMin ? max_threads() : 1;

@@ -256,7 +256,7 @@ template <int D>
 void refresh_distances(NeighborList& nl, const std::vector<Vec<D>>& x) {
   if (nl.rows() != static_cast<Index>(x.size()))
     throw std::invalid_argument("refresh_distances: the list is not of these particles");
-  par::for_each_weighted(nl.rows(), nl.offset.data(), [&](Index i) {
+  par::for_each(nl.rows(), [&](Index i) {
     const Vec<D> p = x[static_cast<size_t>(i)];
     for (Index k = nl.begin(i); k < nl.end(i); ++k)
       nl.r2[static_cast<size_t>(k)] = (x[static_cast<size_t>(nl.index[k])] - p).squaredNorm();

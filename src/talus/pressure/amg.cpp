@@ -650,8 +650,7 @@ Real Amg::apply(const std::vector<Real>& r, std::vector<Real>& z) {
 bool Amg::split_cycle(int blocks) {
   split_restrict_ = false;
   split_team_ = blocks;
-  if (nlev_ == 0 || team(sweep_[0]) != blocks || blocks != par::team_for(sweep_[0].n))
-    return false;
+  if (nlev_ == 0 || team(sweep_[0]) != blocks || blocks != par::team_for(sweep_[0].n)) return false;
   // The restriction in the caller's blocks when restrict_residual would run it on as many.
   split_restrict_ = blocks > 1 && par::team_for_work(levels_[0].p.col.size()) == blocks;
   if (static_cast<int>(restrict_acc_.size()) < blocks)

@@ -309,9 +309,8 @@ StepReport Simulation<D>::advance(Real until) {
   auto s = support(nl_);
   t0 = Clock::now();
   n_start_.resize(static_cast<size_t>(n));
-  par::for_each_weighted(n, nl_.offset.data(), [&](Index i) {
-    n_start_[i] = ops::number_density(s, i, [](Index) { return true; });
-  });
+  par::for_each(
+      n, [&](Index i) { n_start_[i] = ops::number_density(s, i, [](Index) { return true; }); });
 
   // 2. Explicit accelerations: gravity and viscosity.
   zero(acc_, n);
@@ -355,9 +354,8 @@ StepReport Simulation<D>::advance(Real until) {
 
   // 5. Number density at x*, free surface.
   t0 = Clock::now();
-  par::for_each_weighted(n, nl_.offset.data(), [&](Index i) {
-    ps_.n[i] = ops::number_density(s, i, [](Index) { return true; });
-  });
+  par::for_each(n,
+                [&](Index i) { ps_.n[i] = ops::number_density(s, i, [](Index) { return true; }); });
   pressure::detect_free_surface<D>(s, ps_.kind, ps_.n, derived_.ref.n0, derived_.ref.count, num,
                                    up_, case_cfg_.l0, ps_.surface);
   times_.density_surface += since(t0);

@@ -83,38 +83,6 @@ TEST(Parallel, BlockSumsOfTheLoopsBlocksAreParSumBitForBit) {
   }
 }
 
-TEST(Parallel, WeightedBlocksShareTheCostAndVisitEveryRowOnce) {
-  // for_each_weighted cuts [0, n) where the running cost (the rows' lengths from running sums, as
-  // a neighbour list's offsets, plus kRowCost a row) reaches t / nt of the whole: contiguous
-  // blocks in order from 0 to n, each within one row's cost of an equal share (rows of 0-40
-  // entries, and a run of empty rows, as a tank's walls after the flow has left them).
-  const Index n = 3000;
-  std::vector<Index> cum(static_cast<size_t>(n) + 1, 7);  // (from 7: only differences count)
-  Index longest = 0;
-  for (Index i = 0; i < n; ++i) {
-    const Index len = (i >= 1000 && i < 1500) ? 0 : (i * 7919) % 41;
-    longest = std::max(longest, len);
-    cum[static_cast<size_t>(i) + 1] = cum[static_cast<size_t>(i)] + len;
-  }
-  auto cost = [&](Index i) { return static_cast<double>(cum[i] - cum[0] + par::kRowCost * i); };
-  const double row_max = static_cast<double>(longest + par::kRowCost);
-  for (const int nt : {1, 2, 3, 4}) {
-    Index prev = 0;
-    EXPECT_EQ(par::weighted_split(n, cum.data(), 0, nt), 0);
-    EXPECT_EQ(par::weighted_split(n, cum.data(), nt, nt), n);
-    for (int t = 1; t <= nt; ++t) {
-      const Index s = par::weighted_split(n, cum.data(), t, nt);
-      ASSERT_GE(s, prev) << nt << " blocks, split " << t;
-      EXPECT_NEAR(cost(s) - cost(prev), cost(n) / nt, row_max) << nt << " blocks, block " << t - 1;
-      prev = s;
-    }
-    const Threads threads(nt);
-    std::vector<int> hits(static_cast<size_t>(n), 0);
-    par::for_each_weighted(n, cum.data(), [&](Index i) { ++hits[static_cast<size_t>(i)]; });
-    for (Index i = 0; i < n; ++i) ASSERT_EQ(hits[static_cast<size_t>(i)], 1) << nt << " " << i;
-  }
-}
-
 TEST(Parallel, BlocksSyncSeesEveryBlocksWritesAndCountsTheTeam) {
   // Each block writes its rows, syncs, then reads the rows of the next block: only a barrier
   // that waits for every block makes every read see the written value. Repeated, so that a
