@@ -166,9 +166,9 @@ class Amg {
   CsrMatrix p_next_;  // reuse(): the remapped prolongation before it replaces the fine one
   MultiplyScratch mul_;
   std::vector<std::vector<Real>> restrict_acc_;  // per-thread sums of the restriction
-  par::BlockSums dots_;                          // apply(): the blocks' sums of r.z
-  bool split_restrict_ = false;  // split_cycle(): the restriction in the caller's blocks
-  int split_team_ = 1;
+  par::BlockSums dots_;          // apply() and end_cycle(): the fine blocks' sums of r.z
+  bool split_restrict_ = false;  // split_cycle(): the restriction in the caller's blocks,
+  int split_team_ = 1;           // of which there are this many
   AmgStats stats_;
 };
 

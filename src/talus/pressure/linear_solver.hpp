@@ -63,7 +63,9 @@ class ConjugateGradient {
   Real apply_preconditioner(const CsrMatrix& a, const std::vector<Real>& r, std::vector<Real>& z,
                             config::Preconditioner p);
   std::vector<Real> r_, z_, p_, q_;
-  par::BlockSums sums_;  // the blocks' partial sums of the fused loops of solve()
+  // The blocks' partial sums of solve()'s fused loops and of Jacobi's r.z; each loop writes its
+  // blocks' entries before it reads them, so they share it.
+  par::BlockSums sums_;
   // Incomplete Cholesky IC(0): lower factor in the pattern of A's lower triangle.
   std::vector<Index> l_offset_, l_col_;
   // IC(0)'s pivots in l_diag_; MIC(0)'s inverse pivots in l_inv_diag_ (IC(0) divides: its

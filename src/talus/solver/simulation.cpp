@@ -139,16 +139,19 @@ Real Simulation<D>::choose_dt(Real max_speed) const {
 
 template <int D>
 void Simulation<D>::check_finite(const char* phase) {
+  const Real bad = par::max(ps_.size(), [&](Index i) -> Real { return finite(i) ? 0.0 : 1.0; });
+  if (bad != 0.0) throw_non_finite(phase);
+}
+
+template <int D>
+void Simulation<D>::throw_non_finite(const char* phase) {
   const Index n = ps_.size();
-  const Real bad = par::max(
-      n, [&](Index i) -> Real { return ps_.x[i].allFinite() && ps_.u[i].allFinite() ? 0.0 : 1.0; });
-  if (bad == 0.0) return;
   clear_offenders();
   std::ostringstream m;
   m << "non-finite position or velocity after " << phase << " at step " << steps_ + 1
     << ", t = " << time_ << " s; particle ids:";
   for (Index i = 0; i < n; ++i)
-    if (!ps_.x[i].allFinite() || !ps_.u[i].allFinite()) {
+    if (!finite(i)) {
       if (offenders_.size() < 10) m << ' ' << ps_.id[i];
       offenders_.push_back(i);
     }
@@ -421,14 +424,14 @@ StepReport Simulation<D>::advance(Real until) {
       [&](Index i) {
         const Real u2 = ps_.u[i].squaredNorm();
         const bool mv = is_moving(ps_.kind[i]);
-        return EndScan{ps_.x[i].allFinite() && ps_.u[i].allFinite() ? 0.0 : 1.0, mv ? u2 : 0.0,
-                       ps_.kind[i] == Kind::Solid ? u2 : 0.0, outside(i) ? 1.0 : 0.0};
+        return EndScan{finite(i) ? 0.0 : 1.0, mv ? u2 : 0.0, ps_.kind[i] == Kind::Solid ? u2 : 0.0,
+                       outside(i) ? 1.0 : 0.0};
       },
       [](const EndScan& a, const EndScan& b) {
         return EndScan{std::max(a.bad, b.bad), std::max(a.moving2, b.moving2),
                        std::max(a.solid2, b.solid2), a.outside + b.outside};
       });
-  if (scan.bad != 0.0) check_finite("the pressure correction");  // (throws, naming them)
+  if (scan.bad != 0.0) throw_non_finite("the pressure correction");
 
   // Diagnostics, lost particles, next dt.
   t0 = Clock::now();

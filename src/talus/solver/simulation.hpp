@@ -110,8 +110,12 @@ class Simulation {
   // PPE at x* from the current u (steps 6-7): P into ps_.p, -grad P / rho into acc_. With du:
   // the last solve's system again for its velocity plus du (PressureSolver::resolve).
   void solve_pressure(StepReport& rep, Real dt, const std::vector<Vec<D>>* du = nullptr);
+  // Whether particle i's position and velocity are finite.
+  bool finite(Index i) const { return ps_.x[i].allFinite() && ps_.u[i].allFinite(); }
   // Throws NumericalError naming the particles whose position or velocity is not finite.
   void check_finite(const char* phase);
+  // That error, once a pass has found such a particle.
+  [[noreturn]] void throw_non_finite(const char* phase);
   void clear_offenders();
   // Trouble of a step: throws NumericalError(message) under Stop; under Warn records it in rep
   // (and forgets the offenders, which name particles only for an error).
