@@ -38,16 +38,14 @@ Real number_density(const Support<D>& s, Index i, Use&& use) {
 
 // <div u>_i = (d/n0) sum_j (u_j - u_i) . r_ij w_ij / r^2, with factor(j) in {0, 1, 2} per pair
 // (the wall-row flux treatment of method 10.1 (a) needs 0 and 2).
-// One pair's term of that sum, f (u_j - u_i) . r_ij w_ij / r^2 (k: the pair's entry in row i);
-// for a caller that sums it in a pass of its own (the PPE's assembly), then times D / n0.
-// (Always inlined: in the 3D assembly's large loop body the compiler otherwise calls it per pair.)
+// One pair's term of that sum, f (u_j - u_i) . r_ij w_ij / r^2, from du = u_j - u_i, r = r_ij,
+// w = w_ij and r2 = r^2; for a caller that sums it in a pass of its own (the PPE's assembly),
+// then times D / n0. (Always inlined: in the 3D assembly's large loop body the compiler otherwise
+// calls it per pair.)
 template <int D>
-[[gnu::always_inline]] inline Real divergence_term(const Support<D>& s,
-                                                   const std::vector<Vec<D>>& u, const Vec<D>& ui,
-                                                   Index i, Index k, Real f) {
-  const Index j = s.nl.index[static_cast<size_t>(k)];
-  return f * (u[static_cast<size_t>(j)] - ui).dot(s.r(i, k)) * s.w(k) /
-         s.nl.r2[static_cast<size_t>(k)];
+[[gnu::always_inline]] inline Real divergence_term(Real f, const Vec<D>& du, const Vec<D>& r,
+                                                   Real w, Real r2) {
+  return f * du.dot(r) * w / r2;
 }
 
 template <int D, class Factor>
@@ -55,9 +53,11 @@ Real divergence(const Support<D>& s, const std::vector<Vec<D>>& u, Index i, Fact
   Real acc = 0.0;
   const Vec<D>& ui = u[static_cast<size_t>(i)];
   for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
-    const Real f = factor(s.nl.index[static_cast<size_t>(k)]);
+    const Index j = s.nl.index[static_cast<size_t>(k)];
+    const Real f = factor(j);
     if (f == 0.0) continue;
-    acc += divergence_term(s, u, ui, i, k, f);
+    acc += divergence_term<D>(f, u[static_cast<size_t>(j)] - ui, s.r(i, k), s.w(k),
+                              s.nl.r2[static_cast<size_t>(k)]);
   }
   return acc * D / s.n0;
 }
@@ -132,12 +132,20 @@ Vec<D> gradient(const Support<D>& s, const std::vector<Real>& phi, Real phi_ref,
                 bool corrected, Use&& use, Real floor = 0.0) {
   Vec<D> g = Vec<D>::Zero();
   Mat<D> c = Mat<D>::Zero();
+  // (Plain pointers taken once per row: through s the compiler reloads them at every pair.)
+  const Index* nb = s.nl.index.data();
+  const Real* nb_r2 = s.nl.r2.data();
+  const Vec<D>* x = s.x.data();
+  const Real* ph = phi.data();
+  const Vec<D> xi = x[i];
+  const Real re2 = s.re2;
   for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
-    const Index j = s.nl.index[static_cast<size_t>(k)];
+    const Index j = nb[k];
     if (!use(j)) continue;
-    const Vec<D> r = s.r(i, k);
-    const Real ww = s.w(k) / s.nl.r2[static_cast<size_t>(k)];
-    g += (phi[static_cast<size_t>(j)] - phi_ref) * ww * r;
+    const Vec<D> r = x[j] - xi;
+    const Real r2 = nb_r2[k];
+    const Real ww = kernel::weight_r2(r2, re2) / r2;
+    g += (ph[j] - phi_ref) * ww * r;
     if (corrected) {
       // c += ww r r^T, entry by entry with Eigen's rounding of that expression, (ww r_a) r_b
       // (it scales the left factor first), without its temporary matrix.

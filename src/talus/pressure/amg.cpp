@@ -295,24 +295,36 @@ int team(const Amg::Sweep& s) {
 // what would otherwise be a sweep and a product. Above the parallel threshold each thread sweeps
 // its own block of rows and takes x = 0 outside it (hybrid Gauss-Seidel: Jacobi between the
 // blocks), so L is the part of the lower triangle within the blocks and the residual also
-// subtracts the lower entries outside them. On one thread this is the serial sweep.
+// subtracts the lower entries outside them. On one thread this is the serial sweep. The rows
+// that have such entries are few (next to the block's start): the sweep lists them in edge (the
+// block's own list) and the residual visits only their lower entries.
 void presmooth_rows(const Amg::Sweep& s, const par::Block& blk, const std::vector<Real>& b,
-                    std::vector<Real>& x, std::vector<Real>& t) {
+                    std::vector<Real>& x, std::vector<Real>& t, std::vector<Index>& edge) {
   const Index b0 = blk.b, b1 = blk.e;
+  edge.clear();
   for (Index i = b0; i < b1; ++i) {
     Real v = b[i];
+    bool outside = false;
     for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
       const Index j = s.col[k];
-      if (j >= b0) v -= s.val[k] * x[j];
+      if (j >= b0)
+        v -= s.val[k] * x[j];
+      else
+        outside = true;
     }
     x[i] = v * s.inv_diag[i];
+    if (outside) edge.push_back(i);
   }
   blk.sync();
+  size_t next = 0;
   for (Index i = b0; i < b1; ++i) {
     Real v = 0.0;
-    for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
-      const Index j = s.col[k];
-      if (j < b0) v -= s.val[k] * x[j];
+    if (next < edge.size() && edge[next] == i) {
+      ++next;
+      for (Index k = s.offset[i]; k < s.diag_pos[i]; ++k) {
+        const Index j = s.col[k];
+        if (j < b0) v -= s.val[k] * x[j];
+      }
     }
     for (Index k = s.diag_pos[i] + 1; k < s.offset[i + 1]; ++k) v -= s.val[k] * x[s.col[k]];
     t[i] = v;
@@ -320,9 +332,11 @@ void presmooth_rows(const Amg::Sweep& s, const par::Block& blk, const std::vecto
 }
 
 void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x,
-               std::vector<Real>& t) {
+               std::vector<Real>& t, std::vector<std::vector<Index>>& edge) {
+  const int nt = team(s);
+  if (edge.size() < static_cast<size_t>(nt)) edge.resize(static_cast<size_t>(nt));
   par::blocks(
-      s.n, [&](const par::Block& blk) { presmooth_rows(s, blk, b, x, t); }, team(s));
+      s.n, [&](const par::Block& blk) { presmooth_rows(s, blk, b, x, t, edge[blk.t]); }, nt);
 }
 
 // acc += P^T t over the fine rows [b, e) (acc: the coarse level's size), each coarse entry
@@ -629,7 +643,7 @@ int Amg::cycle(int l, const std::vector<Real>& b, std::vector<Real>& x, par::Blo
   const Level& L = levels_[static_cast<size_t>(l)];
   const Sweep& s = sweep_[static_cast<size_t>(l)];
   std::vector<Real>& t = tw_[l];
-  presmooth(s, b, x, t);
+  presmooth(s, b, x, t, edge_rows_);
   restrict_residual(L.p, t, bw_[l + 1]);
   cycle(l + 1, bw_[l + 1], xw_[l + 1], nullptr);
   // (t, the residual, is restricted already: scratch for the sweep.)
@@ -656,12 +670,13 @@ bool Amg::split_cycle(int blocks) {
   if (static_cast<int>(restrict_acc_.size()) < blocks)
     restrict_acc_.resize(static_cast<size_t>(blocks));
   for (auto& acc : restrict_acc_) acc.reserve(static_cast<size_t>(levels_[0].a.n));
+  if (static_cast<int>(edge_rows_.size()) < blocks) edge_rows_.resize(static_cast<size_t>(blocks));
   dots_.reset(blocks);
   return true;
 }
 
 void Amg::begin_cycle(const par::Block& blk, const std::vector<Real>& r, std::vector<Real>& z) {
-  presmooth_rows(sweep_[0], blk, r, z, tw_[0]);
+  presmooth_rows(sweep_[0], blk, r, z, tw_[0], edge_rows_[static_cast<size_t>(blk.t)]);
   if (!split_restrict_) return;
   auto& acc = restrict_acc_[static_cast<size_t>(blk.t)];
   acc.assign(static_cast<size_t>(levels_[0].a.n), 0.0);  // (reserved by split_cycle)

@@ -153,6 +153,7 @@ class Amg {
   std::vector<Sweep> sweep_;   // what each level's sweeps read
   CsrMatrix fine_sorted_;      // a fine matrix not laid out for the sweeps, reordered (else empty)
   std::vector<std::vector<Real>> xw_, bw_, tw_;  // per-level workspace
+  std::vector<std::vector<Index>> edge_rows_;    // per block: its rows that read other blocks'
   // Dense Cholesky factor of the coarsest operator (row-major lower triangle), or empty when the
   // coarsest level is too large and is smoothed instead.
   std::vector<Real> chol_;

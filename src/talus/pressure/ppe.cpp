@@ -16,11 +16,11 @@ inline bool moving(Kind k) {
 }
 
 // The divergence of u at particle i as the mixed source counts it (wall rows: the flux of the
-// moving neighbours, twice; numerics.wall_row_flux).
-template <int D>
-Real flux_factor(const PpeInput<D>& in, bool wall_row, Index j) {
-  if (!in.num.wall_row_flux) return 1.0;
-  const bool jm = moving(in.kind[j]);
+// moving neighbours, twice; numerics.wall_row_flux): the factor of the pair with a neighbour of
+// kind kj in a row that is a wall's or not.
+inline Real flux_factor(bool row_flux, bool wall_row, Kind kj) {
+  if (!row_flux) return 1.0;
+  const bool jm = moving(kj);
   if (wall_row) return jm ? 2.0 : 0.0;
   return jm ? 1.0 : 0.0;
 }
@@ -28,7 +28,8 @@ Real flux_factor(const PpeInput<D>& in, bool wall_row, Index j) {
 template <int D>
 Real source_divergence(const PpeInput<D>& in, const std::vector<Vec<D>>& u, Index i) {
   const bool wall_row = in.kind[i] == Kind::Wall;
-  return ops::divergence(in.s, u, i, [&](Index j) { return flux_factor(in, wall_row, j); });
+  return ops::divergence(
+      in.s, u, i, [&](Index j) { return flux_factor(in.num.wall_row_flux, wall_row, in.kind[j]); });
 }
 }  // namespace
 
@@ -142,41 +143,62 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
   const bool mixed = num.source == config::SourceTerm::Mixed;
   const auto& n_src = (num.density_at == config::DensityAt::StepStart) ? in.n_start : in.n_star;
 
-  par::for_each(m, [&](Index r) {
+  // The rows read through plain pointers, taken once and captured by value: reached through the
+  // references of in and s (or captured by reference), the compiler reloaded them at every pair
+  // (paper/fluid2 on one thread: the assembly and solve 1.209 -> 1.165 s to t = 0.3 s).
+  const Index* nb_begin = s.nl.offset.data();
+  const Index* nb = s.nl.index.data();
+  const Real* nb_r2 = s.nl.r2.data();
+  const Kind* kind = in.kind.data();
+  const Vec<D>* x = s.x.data();
+  const Vec<D>* u_star = in.u_star.data();
+  const Real* rho = in.rho.data();
+  const Index* unknown = unknown_of_.data();
+  const Index* row_begin = a_.offset.data();
+  Index* lower = partitioned ? a_.diag_pos.data() : nullptr;
+  Index* col = a_.col.data();
+  Real* val = a_.val.data();
+  const Real re2 = s.re2;
+  const bool row_flux = num.wall_row_flux;
+  par::for_each(m, [&, nb_begin, nb, nb_r2, kind, x, u_star, rho, unknown, row_begin, lower, col,
+                    val, re2, row_flux](Index r) {
     const Index i = particle_of_[r];
-    Index w = a_.offset[r];
-    const Index diag_pos = partitioned ? w + a_.diag_pos[r] : w;
+    Index w = row_begin[r];
+    const Index diag_pos = partitioned ? w + lower[r] : w;
     Index w_hi = diag_pos + 1;  // next upper entry when partitioned
     if (!partitioned) ++w;
     Real diag = alpha_dt2;
     // The mixed source's divergence of u* is summed in the same pass over the neighbours, in
     // the order and with the terms of source_divergence (ops::divergence), bit for bit.
-    const bool wall_row = in.kind[i] == Kind::Wall;
-    const Vec<D>& ui = in.u_star[static_cast<size_t>(i)];
+    const bool wall_row = kind[i] == Kind::Wall;
+    const Vec<D> xi = x[i], ui = u_star[i];
+    const Real rho_i = rho[i];
     Real div = 0.0;
-    for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
-      const Index j = s.nl.index[k];
-      const Real wk = s.w(k);
+    for (Index k = nb_begin[i]; k < nb_begin[i + 1]; ++k) {
+      const Index j = nb[k];
+      const Real r2 = nb_r2[k];
+      const Real wk = kernel::weight_r2(r2, re2);
+      const Kind kj = kind[j];
       if (mixed) {
-        const Real f = flux_factor(in, wall_row, j);
-        if (f != 0.0) div += ops::divergence_term(s, in.u_star, ui, i, k, f);
+        const Real f = flux_factor(row_flux, wall_row, kj);
+        if (f != 0.0) div += ops::divergence_term<D>(f, u_star[j] - ui, x[j] - xi, wk, r2);
       }
-      if (in.kind[j] == Kind::Dummy) continue;
+      if (kj == Kind::Dummy) continue;
       if (wk <= 0.0) continue;
-      const Real c = a_lap * wk * 2.0 / (in.rho[i] + in.rho[j]);
+      const Real c = a_lap * wk * 2.0 / (rho_i + rho[j]);
       diag += c;
-      const Index u = unknown_of_[j];
-      if (u >= 0) {
-        Index& at = (partitioned && u > r) ? w_hi : w;
-        a_.col[at] = u;
-        a_.val[at] = -c;
+      const Index uj = unknown[j];
+      if (uj >= 0) {
+        Index& at = (partitioned && uj > r) ? w_hi : w;
+        col[at] = uj;
+        val[at] = -c;
         ++at;
       }
     }
-    a_.col[diag_pos] = r;
-    a_.val[diag_pos] = diag;
+    col[diag_pos] = r;
+    val[diag_pos] = diag;
     a_.diag[r] = diag;
-    if (partitioned) a_.diag_pos[r] = diag_pos;
+    if (partitioned) lower[r] = diag_pos;
 
     Real rhs;  // right-hand side of the original (unflipped) equation
     if (mixed) {
