@@ -295,6 +295,8 @@ void check_numerics(const Numerics& n, Checks& ck) {
           n.collision_distance, "a number in (0, 1)");
   ck.need(n.restitution >= 0.0 && n.restitution <= 1.0, p + "restitution", n.restitution,
           "a number in [0, 1]");
+  ck.need(n.collision_separation >= 0.0 && n.collision_separation <= 1.0,
+          p + "collision_separation", n.collision_separation, "a number in [0, 1]");
   ck.need(n.courant > 0.0 && n.courant <= 1.0, p + "courant", n.courant, "a number in (0, 1]");
   ck.need(n.viscous_number > 0.0 && n.viscous_number <= 0.5, p + "viscous_number", n.viscous_number,
           "a number in (0, 0.5]");

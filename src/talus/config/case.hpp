@@ -158,11 +158,12 @@ struct Numerics {
                                              // particle (0 = off; method 10.1)
   double collision_distance = 0.5;           // -, alpha_c: pairs closer than alpha_c l0 collide
   double restitution = 0.2;                  // -, collision restitution coefficient
-  double courant = 0.2;                      // -, dt <= C l0 / max|u|
-  double viscous_number = 0.125;             // -, dt <= k l0^2 / nu
-  double dt_max = 1.0e-3;                    // s
-  double dt_min = 1.0e-7;                    // s, below this the run stops
-  std::optional<double> dt_fixed;            // s, fixed step (benchmarks); Courant still checked
+  double collision_separation = 0.0;  // -, share of a colliding pair's overlap undone per step
+  double courant = 0.2;               // -, dt <= C l0 / max|u|
+  double viscous_number = 0.125;      // -, dt <= k l0^2 / nu
+  double dt_max = 1.0e-3;             // s
+  double dt_min = 1.0e-7;             // s, below this the run stops
+  std::optional<double> dt_fixed;     // s, fixed step (benchmarks); Courant still checked
   // IC(0): 31 it/step on fluid2 (Jacobi 118). amg needs 10, and 10-15 up to 480k particles; per
   // step IC(0) is 5 % faster at the paper size (2 242 rows) and amg 13 % faster at 4 328 rows,
   // 1.55 x at 8 082, 2.5 x at 24 000 (method-choices.md): auto picks by the row count.

@@ -640,6 +640,7 @@ const NumericsKey kNumericsKeys[] = {
     {"stabilising_viscosity", &Numerics::stabilising_viscosity},
     {"collision_distance", &Numerics::collision_distance},
     {"restitution", &Numerics::restitution},
+    {"collision_separation", &Numerics::collision_separation},
     {"courant", &Numerics::courant},
     {"viscous_number", &Numerics::viscous_number},
     {"dt_max", &Numerics::dt_max},

@@ -343,10 +343,10 @@ StepReport Simulation<D>::advance(Real until) {
 
   // 4. Collisions.
   t0 = Clock::now();
-  rep.collisions =
-      models::Collision<D>::apply(nl_, ps_.kind, moving_, rho_, case_cfg_.l0,
-                                  models::CollisionParams{num.collision_distance, num.restitution},
-                                  dt, ps_.x, ps_.u, collision_ws_);
+  rep.collisions = models::Collision<D>::apply(
+      nl_, ps_.kind, moving_, rho_, case_cfg_.l0,
+      models::CollisionParams{num.collision_distance, num.restitution, num.collision_separation},
+      dt, ps_.x, ps_.u, collision_ws_);
   times_.collision += since(t0);
 
   // Friction of solid particles (method 7), on u* before the pressure solve.

@@ -506,6 +506,7 @@ TEST(CaseReader, NumericsRangesAreChecked) {
   stabilising_viscosity: -1
   collision_distance: 1
   restitution: 2
+  collision_separation: 1.5
   courant: 0
   viscous_number: 0.6
   dt_max: 1.0e-7
@@ -514,12 +515,12 @@ TEST(CaseReader, NumericsRangesAreChecked) {
   ppe_tolerance: 1
   ppe_max_iterations: 0
 )");
-  EXPECT_EQ(m.size(), 17u) << all(m);
+  EXPECT_EQ(m.size(), 18u) << all(m);
   for (const std::string key :
        {"influence_radius", "neighbor_reuse_weight", "source_gamma", "compressibility",
         "pmin_weight", "gradient_floor", "surface_beta", "surface_beta_count",
-        "stabilising_viscosity", "collision_distance", "restitution", "courant", "viscous_number",
-        "dt_min", "dt_fixed", "ppe_tolerance", "ppe_max_iterations"}) {
+        "stabilising_viscosity", "collision_distance", "restitution", "collision_separation",
+        "courant", "viscous_number", "dt_min", "dt_fixed", "ppe_tolerance", "ppe_max_iterations"}) {
     EXPECT_ERROR(m, "numerics." + key + ": found");
   }
   EXPECT_ERROR(m, "numerics.dt_min: found '1e-07', expected a number < numerics.dt_max");
