@@ -33,7 +33,7 @@ struct Collision {
     std::vector<std::uint8_t> hit;
   };
   // Acts on the particles of `moving` (the fluid and solid ones, listed as for the viscosity);
-  // returns the number of particles whose velocity was changed.
+  // returns the number of particles whose velocity or position (separation) was changed.
   static Index apply(const NeighborList& nl, const std::vector<config::Kind>& kind,
                      const std::vector<Index>& moving, const std::vector<Real>& rho, Real l0,
                      const CollisionParams& par, Real dt, std::vector<Vec<D>>& x,

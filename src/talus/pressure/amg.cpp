@@ -331,10 +331,19 @@ void presmooth_rows(const Amg::Sweep& s, const par::Block& blk, const std::vecto
   }
 }
 
+// Room for the edge rows of up to nt blocks of n rows before the loop: a body that waits at a
+// barrier must not allocate (an exception in one thread would leave the other waiting). A block
+// of a team of two or more has at most half the rows (rounded up), and a team of one none.
+void reserve_edges(std::vector<std::vector<Index>>& edge, int nt, Index n) {
+  if (edge.size() < static_cast<size_t>(nt)) edge.resize(static_cast<size_t>(nt));
+  if (nt > 1)
+    for (auto& e : edge) e.reserve(static_cast<size_t>((n + 1) / 2));
+}
+
 void presmooth(const Amg::Sweep& s, const std::vector<Real>& b, std::vector<Real>& x,
                std::vector<Real>& t, std::vector<std::vector<Index>>& edge) {
   const int nt = team(s);
-  if (edge.size() < static_cast<size_t>(nt)) edge.resize(static_cast<size_t>(nt));
+  reserve_edges(edge, nt, s.n);
   par::blocks(
       s.n, [&](const par::Block& blk) { presmooth_rows(s, blk, b, x, t, edge[blk.t]); }, nt);
 }
@@ -670,7 +679,7 @@ bool Amg::split_cycle(int blocks) {
   if (static_cast<int>(restrict_acc_.size()) < blocks)
     restrict_acc_.resize(static_cast<size_t>(blocks));
   for (auto& acc : restrict_acc_) acc.reserve(static_cast<size_t>(levels_[0].a.n));
-  if (static_cast<int>(edge_rows_.size()) < blocks) edge_rows_.resize(static_cast<size_t>(blocks));
+  reserve_edges(edge_rows_, blocks, sweep_[0].n);
   dots_.reset(blocks);
   return true;
 }
