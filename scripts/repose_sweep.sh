@@ -4,7 +4,8 @@
 # (default 0.1 .. 0.8) to settling or END seconds (default: the case's end time) at particle
 # spacing SPACING (m, default: the case's), measures the angle with `talus repose`, writes a
 # Markdown table to stdout and the plot tan(theta) against mu to OUT/repose_sweep.png. JOBS
-# (default 1) runs that many frictions side by side, each on one OpenMP thread.
+# (default 1) runs that many frictions side by side, each on one OpenMP thread. SETS (default
+# none) passes more case settings, KEY=VALUE separated by spaces, to every run.
 #   scripts/repose_sweep.sh TALUS OUT [CASE]
 set -euo pipefail
 talus=${1:-build/talus}
@@ -16,6 +17,7 @@ mkdir -p "$out"
 extra=()
 [ -n "${END:-}" ] && extra+=(--end-time "$END")
 [ -n "${SPACING:-}" ] && extra+=(--set "particle_spacing=$SPACING")
+for kv in ${SETS:-}; do extra+=(--set "$kv"); done
 jobs=${JOBS:-1}
 run_one() {  # mu
   local d="$out/mu-$1"

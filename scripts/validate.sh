@@ -35,12 +35,14 @@ collapse() {  # collapse CASE SUFFIX [--set ...]: members in $out/CASE$SUFFIX[-j
 for c in solid1 solid2; do collapse "$c" ""; done
 scripts/repose_sweep.sh "$talus" "$out/repose-sweep" > "$out/repose-sweep.md"
 # The quasi-static test (issue 5): the gate, at the paper's l0 and at half of it, two frictions
-# at a time. At the case's time step (2.5e-4 s) a 5 mm run takes about 10 minutes on one core and
-# a 2.5 mm run about 50 (measured on shared cores): this is most of the hours of `make validate`.
+# at a time. The step is halved with l0 (the friction's time-step error at rest shrinks with
+# dt / l0: at 2.5 mm the case's 2.5e-4 s lets the mu = 0.4 heap creep to 0.72 mu, 1.25e-4 s
+# holds it at 0.79 mu; docs/solid-model.md, session 24). A 5 mm run takes about 7-10 minutes on
+# one core and a 2.5 mm run 1-1.5 hours: this is most of the hours of `make validate`.
 MUS="0.2 0.4 0.6 0.8" JOBS=2 scripts/repose_sweep.sh "$talus" "$out/gate-5mm" \
   cases/repose-gate/case.yaml > "$out/gate-5mm.md"
-MUS="0.2 0.4 0.6 0.8" JOBS=2 SPACING=0.0025 scripts/repose_sweep.sh "$talus" "$out/gate-2.5mm" \
-  cases/repose-gate/case.yaml > "$out/gate-2.5mm.md"
+MUS="0.2 0.4 0.6 0.8" JOBS=2 SPACING=0.0025 SETS="numerics.dt_max=1.25e-4" \
+  scripts/repose_sweep.sh "$talus" "$out/gate-2.5mm" cases/repose-gate/case.yaml > "$out/gate-2.5mm.md"
 for c in solid1 solid2; do collapse "$c" -2.5mm --set particle_spacing=0.0025; done
 /usr/bin/python3 scripts/figures.py deposits --runs "$out/solid1" "$out/solid2" --labels Solid1 Solid2 \
   --out "$out/deposits.png"
@@ -81,7 +83,7 @@ doc=docs/validation-generated.md
   echo
   cat "$out/gate-5mm.md"
   echo
-  echo "## The gate at l0 = 2.5 mm"
+  echo "## The gate at l0 = 2.5 mm (dt_max 1.25e-4 s: the case's step halved with l0)"
   echo
   cat "$out/gate-2.5mm.md"
   echo
