@@ -132,20 +132,12 @@ Vec<D> gradient(const Support<D>& s, const std::vector<Real>& phi, Real phi_ref,
                 bool corrected, Use&& use, Real floor = 0.0) {
   Vec<D> g = Vec<D>::Zero();
   Mat<D> c = Mat<D>::Zero();
-  // (Plain pointers taken once per row: through s the compiler reloads them at every pair.)
-  const Index* nb = s.nl.index.data();
-  const Real* nb_r2 = s.nl.r2.data();
-  const Vec<D>* x = s.x.data();
-  const Real* ph = phi.data();
-  const Vec<D> xi = x[i];
-  const Real re2 = s.re2;
   for (Index k = s.nl.begin(i); k < s.nl.end(i); ++k) {
-    const Index j = nb[k];
+    const Index j = s.nl.index[static_cast<size_t>(k)];
     if (!use(j)) continue;
-    const Vec<D> r = x[j] - xi;
-    const Real r2 = nb_r2[k];
-    const Real ww = kernel::weight_r2(r2, re2) / r2;
-    g += (ph[j] - phi_ref) * ww * r;
+    const Vec<D> r = s.r(i, k);
+    const Real ww = s.w(k) / s.nl.r2[static_cast<size_t>(k)];
+    g += (phi[static_cast<size_t>(j)] - phi_ref) * ww * r;
     if (corrected) {
       // c += ww r r^T, entry by entry with Eigen's rounding of that expression, (ww r_a) r_b
       // (it scales the left factor first), without its temporary matrix.
