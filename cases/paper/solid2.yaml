@@ -33,7 +33,16 @@ settle:
   max_speed: 1.0e-3                # m/s
   hold: 0.5                        # s
 numerics:
-  # A fast dry collapse throws the odd particle off the floor (1-2 of 1 800 in solid2, a known
-  # weakness, docs/solid-model.md): up to 10 are removed and counted in run.json instead of
-  # stopping the run; more stop it.
+  # The collapse needs a finer step than the default Courant number (0.2) gives. Its deposit at
+  # 4 s changes with C down to 0.05 and not below (solid1 3.4 / 5.2 / 6.7 / 6.7 degrees, solid2
+  # 12.1 / 13.4 / 14.4 / 14.8 at C = 0.2 / 0.1 / 0.05 / 0.025), and with 0.2 the flowing mass
+  # throws particles off the heap. Pairs that friction has held on top of each other are thrown
+  # apart later, at rest; collision_separation moves them apart. Of 12 solid2 runs moved by a
+  # round-off-sized jitter, with neither 3 lost a particle and a fourth threw one at 18 m/s; with
+  # only one of the two (C = 0.1 or the separation) 4 and 2 still lost some (up to 6 and 5);
+  # with both, none (docs/solid-model.md, session 25).
+  courant: 0.05                    # - (default 0.2)
+  collision_separation: 0.1        # - (default 0: off)
+  # Should particles still be thrown out, up to 10 are removed and counted in run.json instead
+  # of stopping the run; more stop it.
   max_lost_particles: 10

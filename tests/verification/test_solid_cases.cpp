@@ -61,8 +61,10 @@ Collapse run_collapse(const std::string& file, double end, double jitter) {
     }
   }
   out.repose = verify::solid_slope(sim, c.l0);
-  // The odd particle thrown off the floor is removed (the cases allow 10, docs/solid-model.md);
-  // more than 5 of 1 800 would mean the collapse is blowing up, not shedding strays.
+  // A particle thrown off the heap is removed (the cases allow 10, docs/solid-model.md); more
+  // than 5 of 1 800 would mean the collapse is blowing up, not shedding strays. With the cases'
+  // step and collision separation (session 25) none of 12 solid2 members lost one; with the
+  // default step and no separation 3 of 12 lost one each.
   std::cout << file << " (jitter " << jitter << " l0): " << sim.lost_total() << " particles lost\n";
   EXPECT_LE(sim.lost_total(), 5);
   return out;
@@ -124,7 +126,9 @@ TEST(SolidCollapse, WallSideMovesFarLessThanFreeSide) {
 // 0.980 / 0.971, height 0.150-0.224 m, toe 0.515-0.575 m; solid1 3.2-3.7 degrees, height
 // 0.084-0.100 m. With 0.7 (session 23, the default): solid2 12.1 / 11.9 / 11.8 degrees, r^2
 // 0.966 / 0.906 / 0.968, height 0.210-0.213 m, toe 0.540-0.567 m; solid1 3.0-3.7 degrees, height
-// 0.098-0.106 m.
+// 0.098-0.106 m. With the cases' Courant number 0.05 and collision separation 0.1 (session 25):
+// solid2 14.4 / 15.6 / 15.7 degrees, r^2 0.982 / 0.977 / 0.966, height 0.244-0.250 m, toe
+// 0.519-0.524 m; solid1 6.0-7.3 degrees, height 0.123-0.192 m, toe 0.875-0.999 m.
 TEST(SolidCollapse, AngleAndHeightIncreaseAndRunoutDecreasesWithFriction) {
   for (const auto* e : {&solid1(), &solid2()})
     for (const auto& c : *e) {
