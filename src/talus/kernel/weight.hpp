@@ -6,11 +6,18 @@
 
 namespace talus::kernel {
 
-// w from the squared distance (no square root needed).
-inline Real weight_r2(Real r2, Real re2) {
+// w from the squared distance and 1 / re^2: no square root and no division (a loop over pairs
+// takes the reciprocal once, ops::Support). Every weight is this expression, the reference
+// values of the initial lattice too.
+inline Real weight_r2(Real r2, Real re2, Real inv_re2) {
   if (r2 >= re2) return 0.0;
-  const Real s = 1.0 - r2 / re2;
+  // r2 < re2 keeps the rounded r2 * inv_re2 at or below 1 (inv_re2 is 1 / re2 to half an ulp, r2
+  // at least an ulp below re2), so s is never negative: at worst 0, within an ulp of re.
+  const Real s = 1.0 - r2 * inv_re2;
   return s * s * s;
+}
+inline Real weight_r2(Real r2, Real re2) {
+  return weight_r2(r2, re2, 1.0 / re2);
 }
 
 // The largest weight a pair can have that was at least re apart before its two particles moved

@@ -17,11 +17,12 @@ template <int D>
 struct Support {
   const std::vector<Vec<D>>& x;
   const NeighborList& nl;
-  Real re2;     // re^2, m^2
-  Real n0;      // reference number density
-  Real lambda;  // m^2, Laplacian model constant
+  Real re2;                  // re^2, m^2
+  Real n0;                   // reference number density
+  Real lambda;               // m^2, Laplacian model constant
+  Real inv_re2 = 1.0 / re2;  // 1/m^2: the weight multiplies by it (kernel::weight_r2)
 
-  Real w(Index k) const { return kernel::weight_r2(nl.r2[static_cast<size_t>(k)], re2); }
+  Real w(Index k) const { return kernel::weight_r2(nl.r2[static_cast<size_t>(k)], re2, inv_re2); }
   Vec<D> r(Index i, Index k) const {
     return x[static_cast<size_t>(nl.index[static_cast<size_t>(k)])] - x[static_cast<size_t>(i)];
   }

@@ -158,10 +158,10 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
   Index* lower = partitioned ? a_.diag_pos.data() : nullptr;
   Index* col = a_.col.data();
   Real* val = a_.val.data();
-  const Real re2 = s.re2;
+  const Real re2 = s.re2, inv_re2 = s.inv_re2;
   const bool row_flux = num.wall_row_flux;
   par::for_each(m, [&, nb_begin, nb, nb_r2, kind, x, u_star, rho, unknown, row_begin, lower, col,
-                    val, re2, row_flux](Index r) {
+                    val, re2, inv_re2, row_flux](Index r) {
     const Index i = particle_of_[r];
     Index w = row_begin[r];
     const Index diag_pos = partitioned ? w + lower[r] : w;
@@ -177,7 +177,7 @@ void PressureSolver<D>::assemble(const PpeInput<D>& in, const std::vector<Real>&
     for (Index k = nb_begin[i]; k < nb_begin[i + 1]; ++k) {
       const Index j = nb[k];
       const Real r2 = nb_r2[k];
-      const Real wk = kernel::weight_r2(r2, re2);
+      const Real wk = kernel::weight_r2(r2, re2, inv_re2);
       const Kind kj = kind[j];
       if (mixed) {
         const Real f = flux_factor(row_flux, wall_row, kj);
