@@ -128,7 +128,10 @@ TEST(SolidCollapse, WallSideMovesFarLessThanFreeSide) {
 // 0.966 / 0.906 / 0.968, height 0.210-0.213 m, toe 0.540-0.567 m; solid1 3.0-3.7 degrees, height
 // 0.098-0.106 m. With the cases' Courant number 0.05 and collision separation 0.1 (session 25):
 // solid2 14.4 / 15.6 / 15.7 degrees, r^2 0.982 / 0.977 / 0.966, height 0.244-0.250 m, toe
-// 0.519-0.524 m; solid1 6.0-7.3 degrees, height 0.123-0.192 m, toe 0.875-0.999 m.
+// 0.519-0.524 m; solid1 6.0-7.3 degrees, height 0.123-0.192 m, toe 0.875-0.999 m. With the
+// kernel's reciprocal (session 25, round-off): solid2 14.4 / 15.5 / 14.9 degrees, r^2 0.954 /
+// 0.981 / 0.976, height 0.167-0.249 m, toe 0.525-0.534 m; solid1 5.6-7.7 degrees, height
+// 0.107-0.174 m, toe 0.855-1.000 m.
 TEST(SolidCollapse, AngleAndHeightIncreaseAndRunoutDecreasesWithFriction) {
   for (const auto* e : {&solid1(), &solid2()})
     for (const auto& c : *e) {
