@@ -58,6 +58,15 @@ print(f"| {label} | {threads} | {n} | {steps} | {med:.3g}{rng} | {n / (med * 1e-
       f"{runs[0]['ppe_iterations_per_step']:.1f} | {mem / 2**20:.0f} | {mem / n:.0f} |")
 PY
 }
+# How fast the two cores exchange signals at the start (the pool's loop over 3 138 values on two
+# threads, median of 3): two-thread figures on a shared virtual machine depend on it.
+pool_us() {
+  "$build/bench/talus_bench" --benchmark_filter='^pool/2/0/' --benchmark_repetitions=3 \
+    --benchmark_report_aggregates_only=true --benchmark_format=json 2>/dev/null |
+    $py -c 'import json, sys
+b = [b for b in json.load(sys.stdin)["benchmarks"] if b.get("aggregate_name") == "median"][0]
+print("%.2f" % b["real_time"])'
+}
 {
   echo "# Performance"
   echo
@@ -66,6 +75,8 @@ PY
   echo "paper/fluid2 to t = 1 s with a fixed dt of 2e-4 s (5 000 steps), one output frame at the end;"
   echo "the label names the preconditioner (amg: multigrid with its levels kept between steps, which the default auto picks at this size since session 16; ic0: incomplete-cholesky, the pick before; mic0: modified-incomplete-cholesky)."
   echo "Reference: three open-source MPS codes need 76-130 s (15-26 ms per step) for this run on this machine (issue 2)."
+  echo "The two-thread rows depend on the hour: the pool's loop on two threads (\`pool/2/0\`) took $(pool_us) us"
+  echo "before these tables (0.5 us in a good hour, about 2 us in a slow one; docs/performance-notes.md, session 26)."
   echo
   echo "| case | threads | particles | steps | wall s | ms/step | particle-steps/s | PPE it/step | PPE share |"
   echo "|---|---|---|---|---|---|---|---|---|"
@@ -158,8 +169,16 @@ agreement; or a preconditioner hierarchy reused across steps), not only faster l
 At 1e6 particles in 3D (~30 neighbours, ~27 nonzeros a row) memory traffic sets the floor: a pair
 pass reads ~12 bytes a pair (index and r^2), 360 MB, and a matrix pass ~12 bytes a nonzero,
 ~320 MB; 6 pair passes and ~15 AMG iterations of ~5 matrix passes each are ~26 GB a step, 2.6 s
-at the ~10 GB/s one core streams, ~1.5 s with both cores. The measured 1e6 step (below) is ~3 x
-above that.
+at the ~10 GB/s one core streams, ~1.5 s with both cores. The 1e6 step measured when this was
+written was ~3 x above that.
+
+Where the step stands now (session 26, 2026-12-25, from the tables on this page): the paper-size
+step takes 1.30 ms on one thread (fluid2-amg at fixed dt, 8.5 PPE iterations a step), 1.2-1.4 x
+the ~0.9-1.1 ms floor estimated above. The 4 s target (0.8 ms a step) lies below that floor on one
+thread, so it needs 1.6 x or more from the second thread, which this host gives only in its good
+hours (session 21: 4.23-4.30 s on two threads; the two-thread rows above were taken with the
+pool's loop, `pool/2/0`, at 1.7-1.9 us, against 0.5 us in a good hour). The 1e6-particle 3D step
+takes 1.83 s on one thread, less than the 2.6 s estimated above, so that traffic estimate is high.
 
 MD
   echo
