@@ -172,13 +172,13 @@ pass reads ~12 bytes a pair (index and r^2), 360 MB, and a matrix pass ~12 bytes
 at the ~10 GB/s one core streams, ~1.5 s with both cores. The 1e6 step measured when this was
 written was ~3 x above that.
 
-Where the step stands now (session 26, 2026-12-25, from the tables on this page): the paper-size
-step takes 1.30 ms on one thread (fluid2-amg at fixed dt, 8.5 PPE iterations a step), 1.2-1.4 x
+Where the step stood in session 26 (2026-12-25, the tables `make bench` wrote that day): the paper-size
+step took 1.30 ms on one thread (fluid2-amg at fixed dt, 8.5 PPE iterations a step), 1.2-1.4 x
 the ~0.9-1.1 ms floor estimated above. The 4 s target (0.8 ms a step) lies below that floor on one
 thread, so it needs 1.6 x or more from the second thread, which this host gives only in its good
-hours (session 21: 4.23-4.30 s on two threads; the two-thread rows above were taken with the
+hours (session 21: 4.23-4.30 s on two threads; that day's two-thread rows were taken with the
 pool's loop, `pool/2/0`, at 1.7-1.9 us, against 0.5 us in a good hour). The 1e6-particle 3D step
-takes 1.83 s on one thread, less than the 2.6 s estimated above, so that traffic estimate is high.
+took 1.83 s on one thread, less than the 2.6 s estimated above, so that traffic estimate is high.
 
 MD
   echo
